@@ -319,8 +319,10 @@ TEST(SceneShipped, EveryShippedSceneParsesFinalizesAndIsSized)
         EXPECT_EQ(std::string(s.name) + ".yaml", f);
         double n = particle_estimate(s), steps = s.t_end / s.dt;
         EXPECT_GT(n, 0.0);
-        // The two 2D validation scenes may take longer; the rest run in seconds.
-        if (s.dim == 2 && f != "dam_break_2d.yaml" && f != "hydrostatic_tank.yaml") {
+        // The 2D validation scenes (dam breaks, hydrostatic tanks) may take longer; the rest
+        // run in seconds.
+        const bool validation = f.rfind("dam_break_2d", 0) == 0 || f.rfind("hydrostatic", 0) == 0;
+        if (s.dim == 2 && !validation) {
             EXPECT_LT(n * steps, 1e7) << "2D scenes other than dam_break_2d must stay cheap";
         }
         if (f == "dam_break_3d_large.yaml") {

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """2D dam break against Martin & Moyce (1952), n^2 = 2: surge front and residual height.
 
-Runs drivers/scenes/dam_break_2d.yaml (a column a = 0.05715 m wide and 2a high) at one or
+Runs drivers/scenes/dam_break_2d.yaml (a column a = 0.05715 m wide and 2a high; --scene
+dam_break_2d_wcsph.yaml for the weakly-compressible scheme with wall particles) at one or
 more resolutions, reads the snapshots and compares with the reference tables in refdata:
 
   front   Z = x_front / a against T = t sqrt(2 g / a)      (Table 2, points with T <= 3)
@@ -9,7 +10,7 @@ more resolutions, reads the snapshots and compares with the reference tables in 
 
 Definitions (s = the resolution's spacing; particle centres sit at (i + 1/2) s, so both
 definitions give exactly 1 on the initial column):
-  x_front = max x over particles with y < s (the floor layer)            + s/2
+  x_front = max x over fluid particles with y < s (the floor layer)      + s/2
   h_back  = max y over particles with x < s (the layer at the back wall) + s/2
 Error: RMS over the reference points of (simulated - measured), the simulated curve linearly
 interpolated at the measured times. The observed order is the least-squares slope of
@@ -29,7 +30,9 @@ Writes to --out:
   runs/a_N/                    the program's outputs
 Prints the metrics last.
 
-usage: dam_break_front.py --sph PATH [--out DIR] [--resolutions 20,40,80,160 | --spacing [S]]
+Wall particles (dataset /particles/boundary = 1) are left out of both.
+
+usage: dam_break_front.py --sph PATH [--scene FILE] [--out DIR] [--resolutions 20,40,80,160 | --spacing [S]]
                           [--threads 2] [--set KEY=VALUE ...] [--keep]
 """
 import argparse
@@ -78,7 +81,7 @@ def read_ref(path):
     return np.array([[float(v) for v in row[:2]] for row in r if row])
 
 
-def run_one(sph, n, spacing, outdir, sets, threads):
+def run_one(sph, n, spacing, outdir, sets, threads, scene=SCENE):
     """Runs the scene at spacing; returns (wall seconds, steps, particles, curves)."""
     end = TAU_HEIGHT_MAX / math.sqrt(G / A)
     interval = end / N_SNAPSHOTS
@@ -86,7 +89,7 @@ def run_one(sph, n, spacing, outdir, sets, threads):
     dt = SCENE_DT * spacing / SCENE_SPACING
     if outdir.exists():
         shutil.rmtree(outdir)
-    cmd = [sph, "run", str(SCENE), "--out", str(outdir), "--quiet",
+    cmd = [sph, "run", str(scene), "--out", str(outdir), "--quiet",
            "--set", "fluid.spacing=%.17g" % spacing,
            "--set", "integrator.dt=%.17g" % dt,
            "--set", "run.end_time=%.17g" % end,
@@ -107,6 +110,8 @@ def run_one(sph, n, spacing, outdir, sets, threads):
             t = float(h.attrs["time"])
             steps = max(steps, int(h.attrs["step"]))
             x = h["particles/position"][:]
+            if "boundary" in h["particles"]:
+                x = x[h["particles/boundary"][:] == 0]
         particles = len(x)
         floor = x[:, 1] < spacing
         back = x[:, 0] < spacing
@@ -131,6 +136,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--sph", default=str(REPO / "build" / "drivers" / "sph"))
     ap.add_argument("--out", default="dam_break_front_out")
+    ap.add_argument("--scene", default=str(SCENE), help="scene file (default %(default)s)")
     ap.add_argument("--resolutions", default="20,40,80,160",
                     help="column widths in spacings, a/N for each N (default 20,40,80,160)")
     ap.add_argument("--spacing", type=float, nargs="?", const=SCENE_SPACING, default=None,
@@ -154,7 +160,8 @@ def main():
     results = []
     for n, s in res:
         d = out / "runs" / ("a_%g" % n)
-        wall, steps, particles, c = run_one(args.sph, n, s, d, args.set, args.threads)
+        wall, steps, particles, c = run_one(args.sph, n, s, d, args.set, args.threads,
+                                            args.scene)
         ef, nf = rms_at(front_ref, c[:, 1], c[:, 2], T_FRONT_MAX)
         eh, nh = rms_at(height_ref, c[:, 3], c[:, 4], TAU_HEIGHT_MAX)
         results.append(dict(n=n, spacing=s, particles=particles, steps=steps, wall=wall,
@@ -208,7 +215,8 @@ def main():
     fig.savefig(out / "dam_break_front.png", dpi=120)
 
     print()
-    print("2D dam break, Martin & Moyce n^2 = 2 (graphics scheme, %s)" % SCENE.name)
+    print("2D dam break, Martin & Moyce n^2 = 2 (%s; particles = fluid particles)"
+          % Path(args.scene).name)
     print("%6s %10s %8s %9s %7s %8s %11s %11s" % ("N", "spacing", "2a/dx", "particles",
                                                    "steps", "wall_s", "front_RMS", "height_RMS"))
     for r in results:

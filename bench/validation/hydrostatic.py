@@ -3,7 +3,9 @@
 
 Runs drivers/scenes/hydrostatic_tank.yaml (refdata/README.md's set-up: tank 2 x 1, depth
 H = 0.9, g = 1, rho_0 = 1000, spacing 0.02) with the graphics scheme, walls by geometric
-collision only, and compares the last snapshot's pressures with the exact profile.
+collision only, or --scene hydrostatic_tank_wcsph.yaml (the weakly-compressible scheme with
+wall particles), and compares the last snapshot's fluid pressures with the exact profile
+(wall particles, /particles/boundary = 1, are left out).
 
 Definitions (h = the snapshot's kernel support, 2 h = 0.08 here; s = spacing; z = height
 above the floor; L = tank width; P = rho_0 g H = 900 Pa):
@@ -29,7 +31,7 @@ Writes to --out:
   run/                        the program's outputs
 Prints the metrics last.
 
-usage: hydrostatic.py --sph PATH [--out DIR] [--threads 1] [--set KEY=VALUE ...]
+usage: hydrostatic.py --sph PATH [--scene FILE] [--out DIR] [--threads 1] [--set KEY=VALUE ...]
 """
 import argparse
 import csv
@@ -57,6 +59,9 @@ L = 2.0
 TARGET_BOTTOM = 0.02
 TARGET_INTERIOR = 0.03
 SETTLED = 1e-3  # final kinetic energy over its peak below which the run counts as settled
+# ... or over the column's potential energy scale M g H (2 x the initial potential energy):
+# a run that starts at rest in its hydrostatic state has only a tiny peak to compare with.
+SETTLED_ABS = 1e-5
 
 
 def analyse(path, spacing):
@@ -66,6 +71,9 @@ def analyse(path, spacing):
         rho0 = float(f.attrs["rest_density"])
         x = f["particles/position"][:]
         p = f["particles/pressure"][:]
+        if "boundary" in f["particles"]:
+            fluid = f["particles/boundary"][:] == 0
+            x, p = x[fluid], p[fluid]
     P = rho0 * G * H
     z = x[:, 1]
     top = z.max() + 0.5 * spacing
@@ -108,6 +116,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--sph", default=str(REPO / "build" / "drivers" / "sph"))
     ap.add_argument("--out", default="hydrostatic_out")
+    ap.add_argument("--scene", default=str(SCENE), help="scene file (default %(default)s)")
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--set", action="append", default=[], help="override passed to the run")
     args = ap.parse_args()
@@ -117,7 +126,8 @@ def main():
     run = out / "run"
     if run.exists():
         shutil.rmtree(run)
-    cmd = [args.sph, "run", str(SCENE), "--out", str(run), "--quiet",
+    scene = Path(args.scene)
+    cmd = [args.sph, "run", str(scene), "--out", str(run), "--quiet",
            "--set", "output.fields=[position,pressure,density,mass,id]"]
     for s in args.set:
         cmd += ["--set", s]
@@ -127,7 +137,7 @@ def main():
     wall = time.time() - t0
     if pr.returncode != 0:
         sys.exit("run failed (exit %d): %s" % (pr.returncode, pr.stderr.strip()))
-    snaps = sorted(glob.glob(str(run / "hydrostatic_tank_[0-9]*.h5")))
+    snaps = sorted(glob.glob(str(run / (scene.stem + "_[0-9]*.h5"))))
     with h5py.File(snaps[0], "r") as f:
         text = f.attrs["scene_text"]
         text = text.decode() if isinstance(text, bytes) else str(text)
@@ -135,7 +145,7 @@ def main():
     for ln in text.splitlines():
         if ln.strip().startswith("spacing:") and spacing is None:
             spacing = float(ln.split(":")[1].split("#")[0])
-    en = np.genfromtxt(run / "hydrostatic_tank_energy.csv", delimiter=",", names=True)
+    en = np.genfromtxt(run / (scene.stem + "_energy.csv"), delimiter=",", names=True)
     ke_peak = en["kinetic"].max()
     ke_end = en["kinetic"][-1]
 
@@ -186,11 +196,12 @@ def main():
     fig.tight_layout()
     fig.savefig(out / "hydrostatic.png", dpi=120)
 
-    print("hydrostatic tank (graphics scheme, %s): %d particles, %d steps, %.1f s wall"
-          % (SCENE.name, m["n"], summary["steps"], wall))
-    settled = ke_end / ke_peak < SETTLED and m["top"] < 1.0
-    print("settling: kinetic energy %.3g at the end, %.3g at its peak (ratio %.1e): %s"
-          % (ke_end, ke_peak, ke_end / ke_peak,
+    print("hydrostatic tank (%s): %d fluid particles, %d steps, %.1f s wall"
+          % (scene.name, m["n"], summary["steps"], wall))
+    mgh = 2.0 * en["potential"][0]
+    settled = (ke_end / ke_peak < SETTLED or ke_end / mgh < SETTLED_ABS) and m["top"] < 1.0
+    print("settling: kinetic energy %.3g at the end, %.3g at its peak (ratio %.1e; %.1e of M g H): %s"
+          % (ke_end, ke_peak, ke_end / ke_peak, ke_end / mgh,
              "settled" if settled else "NOT SETTLED (or blown up): the figures below mean nothing"))
     print("history (t, bottom/P, interior RMS/P): " + "; ".join(
         "%.1f %.3f %.3f" % (r[0], r[1], r[2]) for r in hist))

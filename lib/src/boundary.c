@@ -54,11 +54,15 @@ double boundary_apply(sph_sim *sim)
     double *v = fields_data(&sim->reg, sim->f_vel);
     double *vh = sim->f_vhalf >= 0 ? fields_data(&sim->reg, sim->f_vhalf) : NULL;
     double *loss = sim->reg.scratch; /* one double per particle fits: scratch >= n * 8 */
+    /* Wall particles sit outside the domain on purpose and never move. */
+    const uint8_t *wall = sim->f_wall >= 0 ? fields_data(&sim->reg, sim->f_wall) : NULL;
 #pragma omp parallel for schedule(static) if(n >= SPH_PAR_MIN)
     for (size_t i = 0; i < n; i++) {
         double *xi = x + i * (size_t)dim, *vi = v + i * (size_t)dim;
-        double before = sim_particle_energy(sim, i, vi);
         loss[i] = 0.0;
+        if (wall && wall[i])
+            continue;
+        double before = sim_particle_energy(sim, i, vi);
         if (boundary_particle(sim, xi, vi, vh ? vh + i * (size_t)dim : NULL))
             loss[i] = before - sim_particle_energy(sim, i, vi);
     }

@@ -8,7 +8,7 @@
 #include "bounded.h"
 #include "comm.h"
 
-int integrate_register_fields(sph_sim *sim)
+static int register_stage_fields(sph_sim *sim)
 {
     fields_registry *r = &sim->reg;
     const int dim = sim->sc.dim;
@@ -39,6 +39,20 @@ int integrate_register_fields(sph_sim *sim)
     }
 }
 
+int integrate_register_fields(sph_sim *sim)
+{
+    if (!register_stage_fields(sim))
+        return 0;
+    /* The integrated density needs its own stage scratch in the multi-stage schemes. */
+    const scene_integrator it = sim->sc.integrator;
+    if (sim->pass.continuity && (it == INTEG_MODEULER || it == INTEG_MIDPOINT || it == INTEG_RK4)) {
+        sim->f_rho0 = fields_add(&sim->reg, "stage_rho0", "kg/m^3", FIELD_F64, 1, FIELD_SORT);
+        sim->f_krho = fields_add(&sim->reg, "stage_krho", "kg/m^3/s", FIELD_F64, 1, FIELD_SORT);
+        return sim->f_rho0 >= 0 && sim->f_krho >= 0;
+    }
+    return 1;
+}
+
 double integrate_cfl_dt(const sph_sim *sim)
 {
     const size_t n = sim->reg.n;
@@ -60,18 +74,20 @@ double integrate_cfl_dt(const sph_sim *sim)
     }
     vmax2 = comm_max_d(vmax2); /* exact: every rank gets the one-rank value */
     amax2 = comm_max_d(amax2);
-    /* Sound speed of p = k (rho - rho_0): c^2 = dp/drho = k. */
-    const double h = sim->kd.h, c = sqrt(sim->sc.stiffness);
+    /* Sound speed of p = k (rho - rho_0): c^2 = dp/drho = k; the wcsph scheme's c_0. */
+    const double h = sim->kd.h, c = sim->pass.wcsph ? sim->c0 : sqrt(sim->sc.stiffness);
     double dt = sim->sc.dt;
     double dtv = sim->sc.cfl * h / (c + sqrt(vmax2));
     if (dtv < dt)
         dt = dtv;
     if (amax2 > 0.0) {
-        double dta = 0.25 * sqrt(h / sqrt(amax2));
+        /* Monaghan's force criterion; the graphics scheme keeps its fixed 0.25. */
+        double dta = (sim->pass.wcsph ? sim->sc.cfl : 0.25) * sqrt(h / sqrt(amax2));
         if (dta < dt)
             dt = dta;
     }
-    if (sim->pass.viscosity && sim->sc.viscosity > 0.0 && sim->sc.rest_density > 0.0) {
+    if (!sim->pass.wcsph && sim->pass.viscosity && sim->sc.viscosity > 0.0 &&
+        sim->sc.rest_density > 0.0) {
         double dtmu = 0.125 * h * h * sim->sc.rest_density / sim->sc.viscosity;
         if (dtmu < dt)
             dt = dtmu;
@@ -101,6 +117,55 @@ static void advance_energy(sph_sim *sim, double dt)
 #pragma omp parallel for schedule(static) if(n >= SPH_PAR_MIN)
     for (size_t i = 0; i < n; i++)
         e[i] += dt * de[i];
+}
+
+/* Continuity in the one-stage integrators: rho += dt (d rho/dt + kick dt d(d rho/dt)/dt along
+ * the kick), i.e. the rate at the velocity after the kick (kick = 1, Euler and energy-bounded)
+ * or at the half step (kick = 1/2, leap-frog), so that density and velocity form a symplectic
+ * pair (physics_continuity_kick). The energy-bounded kick is taken at alpha = 1. Adami walls'
+ * rates are 0: their density is set from the fluid at the next rates call. */
+static void advance_density(sph_sim *sim, double dt, double kick)
+{
+    if (!sim->pass.continuity)
+        return;
+    const size_t n = sim->reg.n;
+    double *rho = fields_data(&sim->reg, sim->f_rho);
+    const double *dr = fields_data(&sim->reg, sim->f_drho);
+    const double *dk = fields_data(&sim->reg, sim->f_drho_kick);
+    const double c = kick * dt;
+#pragma omp parallel for schedule(static) if(n >= SPH_PAR_MIN)
+    for (size_t i = 0; i < n; i++)
+        rho[i] += dt * (dr[i] + c * dk[i]);
+}
+
+/* Multi-stage continuity: stage `s` of the scheme sets rho from the saved rho0 and the
+ * current rate, as the x and v loops do. mode 0: first stage of Heun/midpoint (krho = rate,
+ * rho = rho0 + c rate); 1: Heun's end (rho0 + c (krho + rate)); 2: midpoint's end
+ * (rho0 + c rate); 3: RK4 stage with weight w (krho += w rate, or = at w < 0) and
+ * rho = rho0 + c rate, or at the end (c < 0) rho0 + dt/6 krho. */
+static void stage_density(sph_sim *sim, int mode, double c, double w, double dt)
+{
+    if (!sim->pass.continuity)
+        return;
+    const size_t n = sim->reg.n;
+    double *rho = fields_data(&sim->reg, sim->f_rho);
+    const double *dr = fields_data(&sim->reg, sim->f_drho);
+    const double *r0 = fields_data(&sim->reg, sim->f_rho0);
+    double *kr = fields_data(&sim->reg, sim->f_krho);
+#pragma omp parallel for schedule(static) if(n >= SPH_PAR_MIN)
+    for (size_t i = 0; i < n; i++) {
+        switch (mode) {
+        case 0:
+            kr[i] = dr[i];
+            rho[i] = r0[i] + c * dr[i];
+            break;
+        case 1: rho[i] = r0[i] + c * (kr[i] + dr[i]); break;
+        case 2: rho[i] = r0[i] + c * dr[i]; break;
+        default:
+            kr[i] = w < 0.0 ? dr[i] : kr[i] + w * dr[i];
+            rho[i] = c < 0.0 ? r0[i] + dt / 6.0 * kr[i] : r0[i] + c * dr[i];
+        }
+    }
 }
 
 /* Work done by the scheduled forces on the displacement dx = x_new - x_old (J), summed in
@@ -158,6 +223,7 @@ static sph_status step_euler(sph_sim *sim, double dt)
         work = sim_sum(w, sim->reg.n);
     sim->stats.forced_work = work;
     advance_energy(sim, dt);
+    advance_density(sim, dt, 1.0);
     return SPH_OK;
 }
 
@@ -167,6 +233,9 @@ static void save_state(sph_sim *sim)
     size_t bytes = sim->reg.n * (size_t)sim->sc.dim * sizeof(double);
     memcpy(fields_data(&sim->reg, sim->f_x0), fields_data(&sim->reg, sim->f_pos), bytes);
     memcpy(fields_data(&sim->reg, sim->f_v0), fields_data(&sim->reg, sim->f_vel), bytes);
+    if (sim->pass.continuity)
+        memcpy(fields_data(&sim->reg, sim->f_rho0), fields_data(&sim->reg, sim->f_rho),
+               sim->reg.n * sizeof(double));
 }
 
 /* Modified Euler (Heun) and midpoint: two rate evaluations.
@@ -192,6 +261,7 @@ static sph_status step_two_stage(sph_sim *sim, double dt, int heun)
         x[k] += c * v[k];
         v[k] += c * ak;
     }
+    stage_density(sim, 0, c, 0.0, dt);
     sph_status st = sim_rates(sim);
     if (st != SPH_OK)
         return st;
@@ -212,6 +282,7 @@ static sph_status step_two_stage(sph_sim *sim, double dt, int heun)
             v[k] = v0[k] + dt * a2;
         }
     }
+    stage_density(sim, heun ? 1 : 2, heun ? 0.5 * dt : dt, 0.0, dt);
     sim->stats.forced_work = scheduled_work(sim, x0, x);
     return SPH_OK;
 }
@@ -259,6 +330,7 @@ static sph_status step_rk4(sph_sim *sim, double dt)
                 v[k] = v0[k] + dt / 6.0 * kv[k];
             }
         }
+        stage_density(sim, 3, last ? -1.0 : c * dt, s == 0 ? -1.0 : wgt, dt);
     }
     sim->stats.forced_work =
         scheduled_work(sim, fields_data(r, sim->f_x0), fields_data(r, sim->f_pos));
@@ -304,6 +376,7 @@ static sph_status step_leapfrog(sph_sim *sim, double dt)
     }
     sim->stats.forced_work = sim_sum(w, n);
     advance_energy(sim, dt);
+    advance_density(sim, dt, 0.5);
     return SPH_OK;
 }
 
@@ -326,11 +399,19 @@ static sph_status step_bounded(sph_sim *sim, double dt)
     double z[3] = {sim->zhat[0], sim->zhat[1], sim->zhat[2]};
     const bounded_scan_scale sc = sim->scale;
     const double *floor_pt = sim->sc.floor_point;
+    /* Wall particles stay at rest outside the bound and the hand-on chain. */
+    const uint8_t *wall = sim->f_wall >= 0 ? fields_data(r, sim->f_wall) : NULL;
 
     /* Pass 1: d_i = E_i^t + W_i - E_i(1), with W_i the scheduled forces' work along the
      * unbounded path, which the budget grants (the bound limits what internal forces add). */
 #pragma omp parallel for schedule(static) if(n >= SPH_PAR_MIN)
     for (size_t i = 0; i < n; i++) {
+        if (wall && wall[i]) {
+            budget[i] = 0.0;
+            dfix[i] = 0;
+            alpha[i] = 0.0; /* no work: the stash below */
+            continue;
+        }
         double u[3] = {0, 0, 0}, wv[3] = {0, 0, 0}, hgt = 0.0, work = 0.0;
         for (int k = 0; k < dim; k++) {
             size_t q = i * (size_t)dim + (size_t)k;
@@ -381,6 +462,11 @@ static sph_status step_bounded(sph_sim *sim, double dt)
     size_t clamped = 0, infeasible = 0;
 #pragma omp parallel for schedule(static) reduction(+ : clamped, infeasible) if(n >= SPH_PAR_MIN)
     for (size_t i = 0; i < n; i++) {
+        if (wall && wall[i]) {
+            alpha[i] = 1.0;
+            excess[i] = 0.0;
+            continue;
+        }
         double u[3] = {0, 0, 0}, wv[3] = {0, 0, 0}, hgt = 0.0;
         for (int k = 0; k < dim; k++) {
             size_t q = i * (size_t)dim + (size_t)k;
@@ -410,6 +496,7 @@ static sph_status step_bounded(sph_sim *sim, double dt)
     sim->stats.infeasible = infeasible;
     sim->stats.alpha_clamped = clamped;
     advance_energy(sim, dt);
+    advance_density(sim, dt, 1.0);
     return SPH_OK;
 }
 

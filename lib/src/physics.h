@@ -76,12 +76,89 @@ static inline double phys_viscous_heating(int dim, const double *G, double mu, d
     return mu / (2.0 * rhoi) * s;
 }
 
+/* ---- The weakly-compressible scheme (scheme.name wcsph) ----
+ * Tait EOS, the symmetric pressure gradient, Monaghan's artificial viscosity, the continuity
+ * equation with delta-SPH, and the wall pressure of Adami, Hu & Adams (2012). The loop
+ * precomputes P_j = p_j / rho_j^2 per particle (in f_pvol) and V_j = m_j / rho_j (f_vol). */
+
+/* Tait: p = B ((rho / rho_0)^gamma - 1). gamma = 7 by multiplications: pow is slower and
+ * not needed for the common case. */
+static inline double phys_tait_pressure(double b, double rho0, double gamma, double rho)
+{
+    const double x = rho / rho0;
+    if (gamma == 7.0) {
+        const double x2 = x * x, x3 = x2 * x;
+        return b * (x3 * x3 * x - 1.0);
+    }
+    return b * (pow(x, gamma) - 1.0);
+}
+
+/* The density of pressure p under the Tait EOS (p > -B). */
+static inline double phys_tait_density(double b, double rho0, double gamma, double p)
+{
+    return rho0 * pow(1.0 + p / b, 1.0 / gamma);
+}
+
+/* Monaghan's Pi_ij: -alpha c_0 mu_ij / rho_ij with mu_ij = h v_ij.x_ij / (r^2 + 0.01 h^2),
+ * for approaching pairs only (v_ij . x_ij < 0); rho_ij the mean density. */
+static inline double phys_monaghan_pi(double alpha_c0_h, double h2, double vdotx, double r2,
+                                      double rhoi, double rhoj)
+{
+    if (vdotx >= 0.0)
+        return 0.0;
+    const double mu = vdotx / (r2 + 0.01 * h2);
+    return -alpha_c0_h * mu / (0.5 * (rhoi + rhoj));
+}
+
+/* Momentum: a_i += -m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) grad W; returns the factor of
+ * (x_i - x_j). */
+static inline double phys_wc_accel_factor(double mj, double pri, double prj, double pi_ij,
+                                          double dwdr_r)
+{
+    return -mj * (pri + prj + pi_ij) * dwdr_r;
+}
+
+/* Continuity: d rho_i/dt += m_j (v_i - v_j) . grad W = m_j vdotx dW/dr / r. */
+static inline double phys_continuity(double mj, double vdotx, double dwdr_r)
+{
+    return mj * vdotx * dwdr_r;
+}
+
+/* delta-SPH (Molteni & Colagrossi 2009): d rho_i/dt += delta h c_0 V_j psi_ij . grad W with
+ * psi_ij = 2 (rho_j - rho_i - drho_H) (x_j - x_i) / r^2, i.e.
+ * -2 (rho_j - rho_i - drho_H) V_j dW/dr / r: density diffuses from the denser neighbour
+ * (dW/dr < 0). drho_H = rho_0 / c_0^2 g . (x_j - x_i) is the hydrostatic part of the
+ * difference (Fourtakas et al. 2019), which is not diffused: without it a column at rest
+ * loses density at its floor, where the neighbours above are lighter and the walls take
+ * no part. dhc = delta h c_0. */
+static inline double phys_delta_diffusion(double dhc, double vj, double rhoi, double rhoj,
+                                          double drho_h, double dwdr_r)
+{
+    return -2.0 * dhc * (rhoj - rhoi - drho_h) * vj * dwdr_r;
+}
+
+/* Internal energy: de_i/dt += 1/2 m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) v_ij . grad W. */
+static inline double phys_wc_energy(double mj, double pri, double prj, double pi_ij,
+                                    double vdotx, double dwdr_r)
+{
+    return 0.5 * mj * (pri + prj + pi_ij) * vdotx * dwdr_r;
+}
+
 /* The passes. Each returns SPH_OK; they cannot fail once the grid is sorted. */
 void physics_density(sph_sim *sim);
 void physics_eos(sph_sim *sim);
 void physics_forces(sph_sim *sim);
-/* V_i = m_i / rho_i and P_i = p_i V_i for every local particle (halo copies included). */
+/* V_i = m_i / rho_i and P_i = p_i V_i (graphics) or p_i / rho_i^2 (wcsph) for every local
+ * particle (halo copies included). */
 void physics_volumes(sph_sim *sim);
+/* Adami walls: p_w = (sum_f p_f W + (g - a_w) . sum_f rho_f (x_w - x_f) W) / sum_f W over the
+ * fluid neighbours f of each owned wall particle w (a_w = 0: walls are fixed), clamped at 0
+ * so that a wall never pulls the fluid; rho_w from the Tait EOS inverted. A wall with no
+ * fluid neighbour gets p = 0, rho = rho_0. */
+void physics_wall_pressure(sph_sim *sim);
+/* Continuity with a one-stage integrator: f_drho_kick = sum_j m_j (A_i - A_j) . grad W, A the
+ * total acceleration, after the force pass (halo accelerations refreshed). */
+void physics_continuity_kick(sph_sim *sim);
 
 #ifdef __cplusplus
 }

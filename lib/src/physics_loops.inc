@@ -237,7 +237,7 @@ static void PHYS_FN(forces)(sph_sim *sim)
     const uint64_t *SPH_RESTRICT nmask = fields_data(reg, sim->f_nmask);
     /* The masks hold the density kernel's neighbours: usable when its support is the
      * force pass's. */
-    const int have_mask = sim->kd.support2 == s2;
+    const int have_mask = sim->mask_valid && sim->kd.support2 == s2;
     int failed = 0;
     /* This rank's cells only: halo particles are neighbours, not outputs. */
     const size_t c_lo = sim->cell_lo, c_hi = sim->cell_hi;
@@ -342,6 +342,301 @@ static void PHYS_FN(forces)(sph_sim *sim)
                     col[i] = ci;
                     surf[i] = sqrt(nn) > thr ? 1 : 0;
                 }
+            }
+        }
+        free(b.idx);
+        free(b.pos);
+        free(b.r2);
+        free(b.dx);
+    }
+    sim->pass_failed |= failed;
+}
+
+/* The wcsph force pass: acceleration, d rho/dt (continuity), XSPH, de/dt and the colour
+ * field, per particle over its neighbours (fluid and wall particles alike). Wall particles
+ * get the acceleration that cancels the body force, so every integrator leaves them at
+ * rest without a branch of its own; dynamic walls (Crespo et al. 2007) also get the
+ * continuity rate, Adami walls nothing (their density and pressure come from the fluid). */
+static void PHYS_FN(forces_wcsph)(sph_sim *sim)
+{
+    const cells_grid *g = &sim->grid;
+    fields_registry *reg = &sim->reg;
+    const double *SPH_RESTRICT x = fields_data(reg, sim->f_pos);
+    const double *SPH_RESTRICT v = fields_data(reg, sim->f_vel);
+    const double *SPH_RESTRICT m = fields_data(reg, sim->f_mass);
+    const double *SPH_RESTRICT rho = fields_data(reg, sim->f_rho);
+    const double *SPH_RESTRICT vol = fields_data(reg, sim->f_vol);
+    const double *SPH_RESTRICT pr = fields_data(reg, sim->f_pvol); /* p / rho^2 */
+    const uint8_t *SPH_RESTRICT wall = fields_data(reg, sim->f_wall);
+    double *SPH_RESTRICT acc = fields_data(reg, sim->f_acc);
+    double *SPH_RESTRICT drho = fields_data(reg, sim->f_drho);
+    double *SPH_RESTRICT de = fields_data(reg, sim->f_de);
+    double *SPH_RESTRICT xs = fields_data(reg, sim->f_xsph);
+    double *SPH_RESTRICT col = fields_data(reg, sim->f_colour);
+    double *SPH_RESTRICT nrm = fields_data(reg, sim->f_normal);
+    uint8_t *SPH_RESTRICT surf = fields_data(reg, sim->f_surface);
+    const kernel_t k = sim->kp, kd = sim->kd, kc = sim->kc;
+    const double s2 = sim->support * sim->support;
+    const int use_visc = sim->pass.viscosity, use_xsph = sim->pass.xsph;
+    const int use_e = sim->pass.internal_energy, use_surf = sim->pass.surface;
+    const int cont = sim->pass.continuity && drho;
+    const int dyn_walls = cont && !sim->pass.adami;
+    const double dhc = cont ? sim->sc.delta * k.h * sim->c0 : 0.0;
+    const double hyd = sim->sc.rest_density / (sim->c0 * sim->c0); /* d rho / d p at rest */
+    double fe[DIM];
+    for (int q = 0; q < DIM; q++)
+        fe[q] = sim->fext[q];
+    const double ach = sim->sc.av_alpha * sim->c0 * k.h, h2 = k.h * k.h;
+    const double thr = sim->sc.surface_threshold;
+    double fneg[DIM];
+    for (int q = 0; q < DIM; q++)
+        fneg[q] = -sim->fext[q];
+    const uint64_t *SPH_RESTRICT nmask = fields_data(reg, sim->f_nmask);
+    const int have_mask = sim->mask_valid && sim->kd.support2 == s2;
+    int failed = 0;
+    const size_t c_lo = sim->cell_lo, c_hi = sim->cell_hi;
+#pragma omp parallel reduction(| : failed) if(sim->reg.n >= SPH_PAR_MIN_PAIRS)
+    {
+        PHYS_FN(nbuf) b = {0, NULL, NULL, NULL, NULL};
+#pragma omp for schedule(dynamic, 32)
+        for (size_t c = c_lo; c < c_hi; c++) {
+            const uint32_t cb = g->start[c], ce = g->start[c + 1];
+            if (cb == ce)
+                continue;
+            uint32_t rb[CELLS_MAX_RANGES], re[CELLS_MAX_RANGES];
+            const int nr = cells_neighbour_ranges(g, c, rb, re);
+            if (!PHYS_FN(nbuf_fit)(&b, PHYS_FN(candidates)(rb, re, nr))) {
+                failed = 1;
+                continue;
+            }
+            const int use_mask = have_mask && PHYS_FN(candidates)(rb, re, nr) <= PHYS_MASK_BITS;
+            for (uint32_t i = cb; i < ce; i++) {
+                const int wi = wall ? wall[i] : 0;
+                if (wi) {
+                    for (int q = 0; q < DIM; q++)
+                        acc[(size_t)i * DIM + q] = fneg[q];
+                    if (use_xsph)
+                        for (int q = 0; q < DIM; q++)
+                            xs[(size_t)i * DIM + q] = 0.0;
+                    if (use_e)
+                        de[i] = 0.0;
+                    if (use_surf) {
+                        col[i] = 0.0;
+                        surf[i] = 0;
+                        for (int q = 0; q < DIM; q++)
+                            nrm[(size_t)i * DIM + q] = 0.0;
+                    }
+                    if (cont)
+                        drho[i] = 0.0;
+                    if (!dyn_walls)
+                        continue;
+                }
+                const size_t n =
+                    use_mask
+                        ? PHYS_FN(gather_mask)(x, i, rb, re, nr, nmask + (size_t)i * PHYS_MASK_WORDS, &b)
+                        : PHYS_FN(gather)(x, i, rb, re, nr, s2, &b);
+                const double *vi = v + (size_t)i * DIM;
+                const double pri = pr[i], rhoi = rho[i];
+                double f[DIM] = {0}, sx[DIM] = {0}, nv[DIM] = {0};
+                double dr = 0.0, dei = 0.0, ci = use_surf ? vol[i] * kernel_w(&kc, 0.0) : 0.0;
+                for (size_t q = 0; q < n; q++) {
+                    const uint32_t j = b.idx[q];
+                    const double r2 = b.r2[q];
+                    if (r2 == 0.0)
+                        continue; /* coincident particles: no direction for a gradient */
+                    const double rr = sqrt(r2);
+                    const double *dx = b.dx + q * DIM, *vj = v + (size_t)j * DIM;
+                    const double dwr = kernel_dwdr(&k, rr) / rr;
+                    double vdx = 0.0;
+                    for (int a = 0; a < DIM; a++)
+                        vdx += (vi[a] - vj[a]) * dx[a];
+                    if (cont) {
+                        dr += phys_continuity(m[j], vdx, dwr);
+                        /* diffusion between fluid particles only: a wall's density is not
+                         * the fluid's to smooth */
+                        if (dhc > 0.0 && !wi && !(wall && wall[j])) {
+                            double gdx = 0.0; /* g . (x_j - x_i) */
+                            for (int a = 0; a < DIM; a++)
+                                gdx -= fe[a] * dx[a];
+                            dr += phys_delta_diffusion(dhc, vol[j], rhoi, rho[j], hyd * gdx, dwr);
+                        }
+                    }
+                    if (wi)
+                        continue;
+                    const double pij = use_visc ? phys_monaghan_pi(ach, h2, vdx, r2, rhoi, rho[j]) : 0.0;
+                    const double fa = phys_wc_accel_factor(m[j], pri, pr[j], pij, dwr);
+                    for (int a = 0; a < DIM; a++)
+                        f[a] += fa * dx[a];
+                    if (use_xsph) {
+                        const double fx = phys_xsph_factor(vol[j], kernel_w(&kd, r2));
+                        for (int a = 0; a < DIM; a++)
+                            sx[a] += fx * (vi[a] - vj[a]);
+                    }
+                    if (use_e)
+                        dei += phys_wc_energy(m[j], pri, pr[j], pij, vdx, dwr);
+                    if (use_surf) {
+                        ci += vol[j] * kernel_w(&kc, r2);
+                        const double dwc = kernel_dwdr(&kc, rr) / rr;
+                        for (int a = 0; a < DIM; a++)
+                            nv[a] += vol[j] * dwc * dx[a];
+                    }
+                }
+                if (cont)
+                    drho[i] = dr;
+                if (wi)
+                    continue;
+                for (int a = 0; a < DIM; a++)
+                    acc[(size_t)i * DIM + a] = f[a];
+                if (use_xsph)
+                    for (int a = 0; a < DIM; a++)
+                        xs[(size_t)i * DIM + a] = sx[a];
+                if (use_e)
+                    de[i] = dei;
+                if (use_surf) {
+                    double nn = 0.0;
+                    for (int a = 0; a < DIM; a++) {
+                        nrm[(size_t)i * DIM + a] = nv[a];
+                        nn += nv[a] * nv[a];
+                    }
+                    col[i] = ci;
+                    surf[i] = sqrt(nn) > thr ? 1 : 0;
+                }
+            }
+        }
+        free(b.idx);
+        free(b.pos);
+        free(b.r2);
+        free(b.dx);
+    }
+    sim->pass_failed |= failed;
+}
+
+/* Adami walls: pressure and density of every owned wall particle from its fluid
+ * neighbours (physics.h). */
+static void PHYS_FN(wall_pressure)(sph_sim *sim)
+{
+    const cells_grid *g = &sim->grid;
+    fields_registry *reg = &sim->reg;
+    const double *SPH_RESTRICT x = fields_data(reg, sim->f_pos);
+    const uint8_t *SPH_RESTRICT wall = fields_data(reg, sim->f_wall);
+    double *SPH_RESTRICT rho = fields_data(reg, sim->f_rho);
+    double *SPH_RESTRICT p = fields_data(reg, sim->f_p);
+    const kernel_t kd = sim->kd;
+    const double s2 = kd.support2;
+    const double b0 = sim->tait_b, rho0 = sim->sc.rest_density, gam = sim->sc.eos_gamma;
+    double gv[DIM];
+    for (int q = 0; q < DIM; q++)
+        gv[q] = sim->fext[q];
+    int failed = 0;
+    const size_t c_lo = sim->cell_lo, c_hi = sim->cell_hi;
+#pragma omp parallel reduction(| : failed) if(sim->reg.n >= SPH_PAR_MIN_PAIRS)
+    {
+        PHYS_FN(nbuf) b = {0, NULL, NULL, NULL, NULL};
+#pragma omp for schedule(dynamic, 32)
+        for (size_t c = c_lo; c < c_hi; c++) {
+            const uint32_t cb = g->start[c], ce = g->start[c + 1];
+            uint32_t nw = 0;
+            for (uint32_t i = cb; i < ce; i++)
+                nw += wall[i];
+            if (nw == 0)
+                continue;
+            uint32_t rb[CELLS_MAX_RANGES], re[CELLS_MAX_RANGES];
+            const int nr = cells_neighbour_ranges(g, c, rb, re);
+            if (!PHYS_FN(nbuf_fit)(&b, PHYS_FN(candidates)(rb, re, nr))) {
+                failed = 1;
+                continue;
+            }
+            for (uint32_t i = cb; i < ce; i++) {
+                if (!wall[i])
+                    continue;
+                const size_t n = PHYS_FN(gather)(x, i, rb, re, nr, s2, &b);
+                double sw = 0.0, sp = 0.0, sr[DIM] = {0};
+                for (size_t q = 0; q < n; q++) {
+                    const uint32_t j = b.idx[q];
+                    if (wall[j])
+                        continue;
+                    const double w = kernel_w(&kd, b.r2[q]);
+                    const double *dx = b.dx + q * DIM; /* x_w - x_f */
+                    sw += w;
+                    sp += p[j] * w;
+                    for (int a = 0; a < DIM; a++)
+                        sr[a] += rho[j] * dx[a] * w;
+                }
+                double pw = 0.0;
+                if (sw > 0.0) {
+                    double gs = 0.0;
+                    for (int a = 0; a < DIM; a++)
+                        gs += gv[a] * sr[a];
+                    pw = (sp + gs) / sw;
+                }
+                if (!(pw > 0.0))
+                    pw = 0.0;
+                p[i] = pw;
+                rho[i] = phys_tait_density(b0, rho0, gam, pw);
+            }
+        }
+        free(b.idx);
+        free(b.pos);
+        free(b.r2);
+        free(b.dx);
+    }
+    sim->pass_failed |= failed;
+}
+
+/* The continuity equation's rate of change along the step's kick: for each owned particle
+ * sum_j m_j (A_i - A_j) . grad W_ij with A = a + body force (0 for walls, which stay at rest).
+ * The one-stage integrators add dt times this to the rate, which makes the density see the
+ * velocity after the kick, as the positions do: with the velocity before it, the density and
+ * velocity pair would be a forward-Euler sound wave, which grows at every step. */
+static void PHYS_FN(continuity_kick)(sph_sim *sim)
+{
+    const cells_grid *g = &sim->grid;
+    fields_registry *reg = &sim->reg;
+    const double *SPH_RESTRICT x = fields_data(reg, sim->f_pos);
+    const double *SPH_RESTRICT m = fields_data(reg, sim->f_mass);
+    const double *SPH_RESTRICT acc = fields_data(reg, sim->f_acc);
+    const uint8_t *SPH_RESTRICT wall = fields_data(reg, sim->f_wall);
+    double *SPH_RESTRICT out = fields_data(reg, sim->f_drho_kick);
+    const kernel_t k = sim->kp;
+    const double s2 = sim->support * sim->support;
+    const int adami = sim->pass.adami;
+    double fe[DIM];
+    for (int q = 0; q < DIM; q++)
+        fe[q] = sim->fext[q];
+    int failed = 0;
+    const size_t c_lo = sim->cell_lo, c_hi = sim->cell_hi;
+#pragma omp parallel reduction(| : failed) if(sim->reg.n >= SPH_PAR_MIN_PAIRS)
+    {
+        PHYS_FN(nbuf) b = {0, NULL, NULL, NULL, NULL};
+#pragma omp for schedule(dynamic, 32)
+        for (size_t c = c_lo; c < c_hi; c++) {
+            const uint32_t cb = g->start[c], ce = g->start[c + 1];
+            if (cb == ce)
+                continue;
+            uint32_t rb[CELLS_MAX_RANGES], re[CELLS_MAX_RANGES];
+            const int nr = cells_neighbour_ranges(g, c, rb, re);
+            if (!PHYS_FN(nbuf_fit)(&b, PHYS_FN(candidates)(rb, re, nr))) {
+                failed = 1;
+                continue;
+            }
+            for (uint32_t i = cb; i < ce; i++) {
+                out[i] = 0.0;
+                if (adami && wall && wall[i])
+                    continue; /* its density comes from the fluid */
+                const size_t n = PHYS_FN(gather)(x, i, rb, re, nr, s2, &b);
+                double ai[DIM], sum = 0.0;
+                for (int a = 0; a < DIM; a++)
+                    ai[a] = acc[(size_t)i * DIM + a] + fe[a];
+                for (size_t q = 0; q < n; q++) {
+                    const uint32_t j = b.idx[q];
+                    const double rr = sqrt(b.r2[q]);
+                    const double *dx = b.dx + q * DIM;
+                    double adx = 0.0;
+                    for (int a = 0; a < DIM; a++)
+                        adx += (ai[a] - (acc[(size_t)j * DIM + a] + fe[a])) * dx[a];
+                    sum += phys_continuity(m[j], adx, kernel_dwdr(&k, rr) / rr);
+                }
+                out[i] = sum;
             }
         }
         free(b.idx);

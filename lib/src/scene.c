@@ -32,6 +32,9 @@ extern const char scene_default_yaml[];
 /* The readers store enums through an int. */
 _Static_assert(sizeof(scene_kernel) == sizeof(int), "enum storage");
 _Static_assert(sizeof(scene_integrator) == sizeof(int), "enum storage");
+_Static_assert(sizeof(scene_scheme) == sizeof(int), "enum storage");
+_Static_assert(sizeof(scene_density) == sizeof(int), "enum storage");
+_Static_assert(sizeof(scene_wall_particles) == sizeof(int), "enum storage");
 
 #define FIELD_NAME_LEN 32
 _Static_assert(sizeof(((scene *)0)->fields) == sizeof(char[SCENE_MAX_FIELDS][FIELD_NAME_LEN]),
@@ -101,9 +104,15 @@ static const char *const kernel_names[] = {"poly6", "spiky", "viscosity", "lucy"
 static const char *const axis_names[] = {"auto", "x", "y", "z", NULL};
 static const char *const integrator_names[] = {"euler", "modified-euler", "midpoint", "rk4",
                                                "leapfrog", "energy-bounded", NULL};
+static const char *const scheme_names[] = {"graphics", "wcsph", NULL};
+static const char *const density_names[] = {"continuity", "summation", NULL};
+static const char *const wallp_names[] = {"none", "dynamic", "adami", NULL};
 static const char *const field_names[] = {
     "position", "velocity", "density", "pressure", "mass", "id", "alpha", "internal_energy",
-    "colour", "normal", "surface", "acceleration", "neighbours", NULL};
+    "colour", "normal", "surface", "acceleration", "neighbours", "boundary", NULL};
+_Static_assert(sizeof scheme_names / sizeof scheme_names[0] == SCHEME_COUNT + 1, "schemes");
+_Static_assert(sizeof density_names / sizeof density_names[0] == DENSITY_COUNT + 1, "density");
+_Static_assert(sizeof wallp_names / sizeof wallp_names[0] == WALLP_COUNT + 1, "walls");
 _Static_assert(sizeof kernel_names / sizeof kernel_names[0] == KERNEL_COUNT + 1, "kernels");
 _Static_assert(sizeof integrator_names / sizeof integrator_names[0] == INTEG_COUNT + 1,
                "integrators");
@@ -130,6 +139,13 @@ static const key_def block_keys[] = {
      .doc = "lattice spacing of this block; 0 = fluid.spacing", AT(scene_block, spacing)},
     {.path = "velocity", .type = KT_VEC, ZERO_VEC, .unit = "m/s",
      .doc = "initial velocity of the block's particles", AT(scene_block, velocity)},
+};
+
+static const key_def obstacle_keys[] = {
+    {.path = "lo", .type = KT_VEC, .flags = KF_REQ, .unit = "m",
+     .doc = "lower corner of the solid box (inside the domain)", AT(scene_box, lo)},
+    {.path = "hi", .type = KT_VEC, .flags = KF_REQ, .unit = "m",
+     .doc = "upper corner (each component above lo, inside the domain)", AT(scene_box, hi)},
 };
 
 static const key_def emitter_keys[] = {
@@ -161,7 +177,7 @@ static const key_def force_keys[] = {
 };
 
 #define NKEYS(a) ((int)(sizeof a / sizeof a[0]))
-enum { LIST_PLANES, LIST_BLOCKS, LIST_EMITTERS, LIST_FORCES, N_LISTS };
+enum { LIST_PLANES, LIST_BLOCKS, LIST_EMITTERS, LIST_FORCES, LIST_OBSTACLES, N_LISTS };
 #define MAX_ITEM_KEYS 8
 
 static const list_def plane_list = {LIST_PLANES, "wall plane", plane_keys, NKEYS(plane_keys),
@@ -177,6 +193,10 @@ static const list_def force_list = {LIST_FORCES, "force", force_keys, NKEYS(forc
                                     offsetof(scene, forces), offsetof(scene, nforces),
                                     sizeof(scene_force)};
 
+static const list_def obstacle_list = {LIST_OBSTACLES, "obstacle", obstacle_keys,
+                                       NKEYS(obstacle_keys), offsetof(scene, obstacles),
+                                       offsetof(scene, nobstacles), sizeof(scene_box)};
+
 typedef struct section_def {
     const char *name;
     const char *doc;
@@ -190,6 +210,8 @@ static const section_def sections[] = {
     {"fluid", "fluid constants, initial blocks and emitters"},
     {"kernel", "smoothing length and the kernel of each sum"},
     {"physics", "which terms the model uses, gravity and scheduled forces"},
+    {"scheme", "the SPH scheme: the seed's graphics scheme or the weakly-compressible one"},
+    {"boundary", "boundary particles (wall layers outside the walled domain faces, obstacles)"},
     {"energy", "reference of the potential energy"},
     {"integrator", "time integration"},
     {"run", "run length"},
@@ -259,8 +281,11 @@ static const key_def top_keys[] = {
     {.path = "kernel.h", .type = KT_DOUBLE, .flags = KF_DERIVED, .def = "0", GE(0),
      .unit = "m", .def_doc = "0 (= h_factor * fluid.spacing)",
      .doc = "smoothing length; 0 = kernel.h_factor * fluid.spacing", AT(scene, h)},
-    {.path = "kernel.h_factor", .type = KT_DOUBLE, .def = "2.0", GT(0), .unit = "1",
-     .doc = "h in units of fluid.spacing when kernel.h is 0", AT(scene, h_factor)},
+    {.path = "kernel.h_factor", .type = KT_DOUBLE, .flags = KF_DERIVED, .def = "2.0", GT(0),
+     .unit = "1", .def_doc = "2.0 (graphics), 1.3 (wcsph)",
+     .doc = "h in units of fluid.spacing when kernel.h is 0 (Müller kernels reach h, "
+            "Wendland C2 and the cubic spline 2h)",
+     AT(scene, h_factor)},
     {.path = "kernel.density", .type = KT_ENUM, .def = "poly6", .names = kernel_names,
      .names_what = "kernel", .doc = "kernel of the density sum (2.15)", AT(scene, k_density)},
     {.path = "kernel.pressure", .type = KT_ENUM, .def = "spiky", .names = kernel_names,
@@ -291,6 +316,53 @@ static const key_def top_keys[] = {
      AT(scene, surface_threshold)},
     {.path = "physics.forces", .type = KT_LIST, .list = &force_list,
      .doc = "scheduled body accelerations, each {accel, start, stop}"},
+
+    {.path = "scheme.name", .type = KT_ENUM, .def = "graphics", .names = scheme_names,
+     .names_what = "scheme",
+     .doc = "graphics: the seed's (p = k (rho - rho_0), Müller kernels, fluid.stiffness and "
+            "fluid.viscosity); wcsph: Tait EOS, symmetric pressure gradient, Monaghan "
+            "artificial viscosity, scheme.kernel for every sum",
+     AT(scene, scheme)},
+    {.path = "scheme.kernel", .type = KT_ENUM, .def = "wendland_c2", .names = kernel_names,
+     .names_what = "kernel", .doc = "wcsph: the kernel of every sum (wendland_c2 or cubic_spline)",
+     AT(scene, k_scheme)},
+    {.path = "scheme.sound_speed", .type = KT_DOUBLE, .flags = KF_DERIVED, .def = "0", GE(0),
+     .unit = "m/s", .def_doc = "0 (derived)",
+     .doc = "wcsph: c_0 of the Tait EOS p = B ((rho/rho_0)^gamma - 1), B = c_0^2 rho_0 / gamma; "
+            "0 = 10 x the expected top speed max(sqrt(2 g H), |initial velocity|), H the "
+            "fluid's height above energy.floor_point",
+     AT(scene, sound_speed)},
+    {.path = "scheme.eos_exponent", .type = KT_DOUBLE, .def = "7", GE(1), LE(15), .unit = "1",
+     .doc = "wcsph: gamma of the Tait EOS", AT(scene, eos_gamma)},
+    {.path = "scheme.artificial_viscosity", .type = KT_DOUBLE, .def = "0.02", GE(0), LE(2),
+     .unit = "1",
+     .doc = "wcsph: alpha of Monaghan's artificial viscosity (on when physics.viscosity)",
+     AT(scene, av_alpha)},
+    {.path = "scheme.density", .type = KT_ENUM, .def = "continuity", .names = density_names,
+     .names_what = "density method",
+     .doc = "wcsph: continuity (d rho/dt integrated) or summation (2.15)", AT(scene, density)},
+    {.path = "scheme.delta", .type = KT_DOUBLE, .def = "0.1", GE(0), LE(1), .unit = "1",
+     .doc = "wcsph, continuity: delta of the delta-SPH density diffusion (Molteni & "
+            "Colagrossi 2009); 0 = off",
+     AT(scene, delta)},
+    {.path = "scheme.hydrostatic_start", .type = KT_BOOL, .def = "false",
+     .doc = "wcsph, continuity: start each block at the density of a column at rest under "
+            "gravity (Tait EOS inverted) instead of rho_0",
+     AT(scene, hydrostatic_start)},
+
+    {.path = "boundary.particles", .type = KT_ENUM, .def = "none", .names = wallp_names,
+     .names_what = "boundary particle method",
+     .doc = "wcsph: wall particles in layers outside every walled domain face and in the "
+            "obstacles; dynamic = fixed particles with the fluid's density equation (Crespo "
+            "et al. 2007), adami = pressure extrapolated from the fluid (Adami, Hu & Adams "
+            "2012); none = geometric collisions only (they stay on in every case)",
+     AT(scene, wall_particles)},
+    {.path = "boundary.layers", .type = KT_INT, .def = "0", GE(0), LE(8),
+     .doc = "layers of wall particles; 0 = enough to fill one kernel support",
+     AT(scene, wall_layers)},
+    {.path = "boundary.obstacles", .type = KT_LIST, .list = &obstacle_list,
+     .doc = "solid boxes filled with wall particles at fluid.spacing, each {lo, hi}; fluid "
+            "lattice points inside them are left out"},
 
     {.path = "energy.floor_point", .type = KT_VEC, .flags = KF_DERIVED, .unit = "m",
      .def_doc = "domain.lo",
@@ -365,6 +437,7 @@ typedef struct scene_priv {
     /* kernel.h as given: scene->h holds the derived value after finalize, and a later
      * --set fluid.spacing must still re-derive it. */
     double h_given;
+    double c0_given; /* scheme.sound_speed as given, likewise (0 = derive) */
 } scene_priv;
 
 /* ------------------------------------------------------------------------------------ */
@@ -1127,6 +1200,7 @@ static sph_status parse_root(scene *s, scene_priv *pv, yaml_document_t *doc, yam
         }
     }
     pv->h_given = s->h;
+    pv->c0_given = s->sound_speed;
     return check_required(s, pv, file, err);
 }
 
@@ -1263,6 +1337,8 @@ sph_status scene_set(scene *s, const char *key, const char *value, sph_error *er
         pv->top[i].line = 0;
         if (strcmp(d->path, "kernel.h") == 0)
             pv->h_given = s->h;
+        if (strcmp(d->path, "scheme.sound_speed") == 0)
+            pv->c0_given = s->sound_speed;
         return SPH_OK;
     }
     if (i >= 0)
@@ -1416,6 +1492,62 @@ static sph_status check_box(const scene *s, const scene_priv *pv, const list_def
     return SPH_OK;
 }
 
+/* The scheme's keys against each other; the derived sound speed. */
+static sph_status check_scheme(scene *s, const scene_priv *pv, sph_error *err)
+{
+    const int wc = s->scheme == SCHEME_WCSPH;
+    if (wc && s->k_scheme != KERNEL_WENDLAND && s->k_scheme != KERNEL_CUBIC)
+        return fail_at(s, &pv->top[find_top("scheme.kernel")], "scheme.kernel", err,
+                       "kernel '%s' is not one the wcsph scheme supports (wendland_c2, "
+                       "cubic_spline)",
+                       kernel_names[s->k_scheme]);
+    if (!wc && s->wall_particles != WALLP_NONE)
+        return fail_at(s, &pv->top[find_top("boundary.particles")], "boundary.particles", err,
+                       "boundary particles need scheme.name: wcsph (the graphics scheme "
+                       "uses geometric collisions)");
+    if (s->nobstacles > 0 && s->wall_particles == WALLP_NONE)
+        return fail_at(s, &pv->item[LIST_OBSTACLES][0][0], "boundary.obstacles", err,
+                       "obstacles are made of wall particles: set boundary.particles to "
+                       "dynamic or adami");
+    if (s->hydrostatic_start && !(wc && s->density == DENSITY_CONTINUITY))
+        return fail_at(s, &pv->top[find_top("scheme.hydrostatic_start")],
+                       "scheme.hydrostatic_start", err,
+                       "needs scheme.name: wcsph with scheme.density: continuity (a summed "
+                       "density follows the positions)");
+    if (wc && !(s->rest_density > 0.0))
+        return fail_at(s, &pv->top[find_top("fluid.rest_density")], "fluid.rest_density", err,
+                       "the wcsph scheme's Tait EOS needs rho_0 > 0");
+    if (!(pv->c0_given > 0.0)) {
+        /* 10 x the expected top speed: the free-fall speed from the highest fluid, or the
+         * fastest initial velocity. */
+        double g2 = 0.0, vmax = 0.0, hmax = 0.0;
+        for (int a = 0; a < s->dim; a++)
+            g2 += s->gravity[a] * s->gravity[a];
+        const double g = sqrt(g2);
+        for (int k = 0; k < s->nblocks + s->nemitters; k++) {
+            const scene_box *b = k < s->nblocks ? &s->blocks[k].box : &s->emitters[k - s->nblocks].box;
+            const double *v = k < s->nblocks ? s->blocks[k].velocity
+                                             : s->emitters[k - s->nblocks].velocity;
+            double vv = 0.0, top = 0.0;
+            for (int a = 0; a < s->dim; a++) {
+                vv += v[a] * v[a];
+                /* the box corner highest against gravity */
+                double up = g > 0.0 ? -s->gravity[a] / g : 0.0;
+                top += ((up > 0.0 ? b->hi[a] : b->lo[a]) - s->floor_point[a]) * up;
+            }
+            vmax = sqrt(vv) > vmax ? sqrt(vv) : vmax;
+            hmax = top > hmax ? top : hmax;
+        }
+        double vff = sqrt(2.0 * g * hmax);
+        s->sound_speed = 10.0 * (vff > vmax ? vff : vmax);
+        if (wc && !(s->sound_speed > 0.0))
+            return fail_at(s, &pv->top[find_top("scheme.sound_speed")], "scheme.sound_speed",
+                           err,
+                           "cannot be derived (no gravity and no initial velocity): give c_0");
+    }
+    return SPH_OK;
+}
+
 sph_status scene_finalize(scene *s, sph_error *err)
 {
     scene_priv *pv = s->priv;
@@ -1486,12 +1618,20 @@ sph_status scene_finalize(scene *s, sph_error *err)
         }
     }
 
+    for (int k = 0; k < s->nobstacles; k++)
+        if ((st = check_box(s, pv, &obstacle_list, "boundary.obstacles", k, &s->obstacles[k], err)))
+            return st;
+
     /* Derived values, recomputed from what was given so that finalize stays idempotent
      * and follows later overrides. */
+    if (pv->top[find_top("kernel.h_factor")].src == SRC_DEFAULT)
+        s->h_factor = s->scheme == SCHEME_WCSPH ? 1.3 : 2.0;
     s->h = pv->h_given > 0.0 ? pv->h_given : s->h_factor * s->spacing;
     if (pv->top[find_top("energy.floor_point")].src == SRC_DEFAULT)
         for (int a = 0; a < 3; a++)
             s->floor_point[a] = a < s->dim ? s->domain.lo[a] : 0.0;
+    if ((st = check_scheme(s, pv, err)))
+        return st;
     s->alpha_clamp_tol = 1e-9;
     return SPH_OK;
 }
@@ -1656,6 +1796,8 @@ char *scene_dump(const scene *s)
             int derived = 0;
             if (strcmp(d->path, "kernel.h") == 0)
                 derived = !(pv->h_given > 0.0) && s->h > 0.0;
+            else if (strcmp(d->path, "scheme.sound_speed") == 0)
+                derived = !(pv->c0_given > 0.0);
             else if (d->flags & KF_DERIVED)
                 derived = pv->top[i].src == SRC_DEFAULT;
             prov_text(pr, sizeof pr, &pv->top[i], derived);
@@ -1696,6 +1838,11 @@ void scene_free(scene *s)
 const char *scene_kernel_name(scene_kernel k)
 {
     return (unsigned)k < KERNEL_COUNT ? kernel_names[k] : "unknown";
+}
+
+const char *scene_scheme_name(scene_scheme s)
+{
+    return s >= 0 && s < SCHEME_COUNT ? scheme_names[s] : "?";
 }
 
 const char *scene_integrator_name(scene_integrator i)

@@ -36,6 +36,25 @@ typedef enum scene_integrator {
     INTEG_COUNT
 } scene_integrator;
 
+typedef enum scene_scheme {
+    SCHEME_GRAPHICS = 0, /* "graphics": the seed's p = k (rho - rho_0), Müller forces (4.6) */
+    SCHEME_WCSPH,        /* "wcsph": Tait EOS, symmetric pressure gradient, Monaghan viscosity */
+    SCHEME_COUNT
+} scene_scheme;
+
+typedef enum scene_density {
+    DENSITY_CONTINUITY = 0, /* "continuity": d rho/dt = sum m_j v_ij . grad W (+ delta-SPH) */
+    DENSITY_SUMMATION,      /* "summation": rho = sum m_j W (2.15) */
+    DENSITY_COUNT
+} scene_density;
+
+typedef enum scene_wall_particles {
+    WALLP_NONE = 0, /* "none": geometric collisions only */
+    WALLP_DYNAMIC,  /* "dynamic": fixed particles with the fluid's density equation (Crespo 2007) */
+    WALLP_ADAMI,    /* "adami": pressure extrapolated from the fluid (Adami, Hu & Adams 2012) */
+    WALLP_COUNT
+} scene_wall_particles;
+
 #define SCENE_MAX_ITEMS 32
 #define SCENE_MAX_FIELDS 16
 
@@ -131,6 +150,22 @@ typedef struct scene {
     int nfields;            /* output.fields: optional names, 0 = all available */
     char fields[SCENE_MAX_FIELDS][32];
 
+    /* scheme.* */
+    scene_scheme scheme;     /* scheme.name */
+    scene_kernel k_scheme;   /* scheme.kernel: every sum of the wcsph scheme */
+    double sound_speed;      /* scheme.sound_speed c_0, m/s; derived when 0 */
+    double eos_gamma;        /* scheme.eos_exponent */
+    double av_alpha;         /* scheme.artificial_viscosity */
+    scene_density density;   /* scheme.density */
+    double delta;            /* scheme.delta (delta-SPH) */
+    int hydrostatic_start;   /* scheme.hydrostatic_start */
+
+    /* boundary.* */
+    scene_wall_particles wall_particles; /* boundary.particles */
+    int wall_layers;                     /* boundary.layers; 0 = derived from the support */
+    int nobstacles;
+    scene_box obstacles[SCENE_MAX_ITEMS]; /* boundary.obstacles: solid boxes of wall particles */
+
     int clamp_pressure; /* fluid.clamp_negative_pressure: p = max(0, k (rho - rho_0)) */
 
     /* failure detection (checks.*) */
@@ -168,6 +203,7 @@ char *scene_keys_markdown(void);
 /* Names used in the YAML for enums (for messages and dumps). */
 const char *scene_kernel_name(scene_kernel k);
 const char *scene_integrator_name(scene_integrator i);
+const char *scene_scheme_name(scene_scheme s);
 
 #ifdef __cplusplus
 }

@@ -202,8 +202,9 @@ static int add_field(sph_sim *sim, int *slot, const char *name, const char *unit
 }
 
 /* The particle mass at fluid.spacing when the scene does not give one: the summation density
- * of an infinite lattice at that spacing then equals fluid.mass_density exactly. */
-static double lattice_mass(const sph_sim *sim)
+ * of an infinite lattice at that spacing then equals `density` exactly (fluid.mass_density,
+ * or rho_0 under wcsph, whose Tait EOS would turn a lattice-sum error into pressure). */
+static double lattice_mass(const sph_sim *sim, double density)
 {
     const int dim = sim->sc.dim;
     const double sp = sim->sc.spacing;
@@ -215,7 +216,7 @@ static double lattice_mass(const sph_sim *sim)
                 double r2 = sp * sp * (double)(a * a + b * b + c * c);
                 sum += kernel_w(&sim->kd, r2);
             }
-    return sim->sc.mass_density / sum;
+    return density / sum;
 }
 
 static size_t lattice_count(const scene_box *b, double sp, int dim, long *nper)
@@ -259,7 +260,96 @@ static sph_status append_particle(sph_sim *sim, const double *x, const double *v
     ((int64_t *)fields_data(r, sim->f_id))[i] = sim->next_id++;
     if (sim->f_alpha >= 0)
         ((double *)fields_data(r, sim->f_alpha))[i] = 1.0;
+    if (sim->pass.continuity) /* the integrated density starts at rest */
+        ((double *)fields_data(r, sim->f_rho))[i] = sim->sc.rest_density;
+    if (sim->f_wall >= 0)
+        ((uint8_t *)fields_data(r, sim->f_wall))[i] = 0;
     return SPH_OK;
+}
+
+static int in_obstacle(const scene *sc, const double *x)
+{
+    for (int o = 0; o < sc->nobstacles; o++) {
+        int in = 1;
+        for (int k = 0; k < sc->dim; k++)
+            in &= x[k] > sc->obstacles[o].lo[k] && x[k] < sc->obstacles[o].hi[k];
+        if (in)
+            return 1;
+    }
+    return 0;
+}
+
+/* scheme.hydrostatic_start: the last particle's density is that of a column at rest whose
+ * free surface is the block's top (against gravity): p = rho_0 |g| depth, inverted through
+ * the Tait EOS, so the start needs no settling. */
+static void hydrostatic_density(sph_sim *sim, const scene_block *b, const double *x)
+{
+    double depth = 0.0;
+    for (int k = 0; k < sim->sc.dim; k++) {
+        double top = sim->zhat[k] > 0.0 ? b->box.hi[k] : b->box.lo[k];
+        depth += (top - x[k]) * sim->zhat[k];
+    }
+    double p = sim->sc.rest_density * sim->g * (depth > 0.0 ? depth : 0.0);
+    ((double *)fields_data(&sim->reg, sim->f_rho))[sim->reg.n - 1] =
+        phys_tait_density(sim->tait_b, sim->sc.rest_density, sim->sc.eos_gamma, p);
+}
+
+/* Wall particles (boundary.particles): `wall_layers` layers on every walled face of the
+ * domain, just outside it, on the fluid lattice continued (lo - (l + 1/2) s, hi + (l + 1/2) s;
+ * edges and corners filled), then the obstacles' lattice points. At rest, mass of a fluid
+ * particle, density rho_0. */
+static sph_status fill_walls(sph_sim *sim)
+{
+    if (!sim->pass.walls)
+        return SPH_OK;
+    const scene *sc = &sim->sc;
+    const int dim = sc->dim, L = sim->wall_layers;
+    const double sp = sc->spacing, zero[3] = {0, 0, 0};
+    sph_status st = SPH_OK;
+    if (sc->box_walls) {
+        /* Per axis: L outside points below, the interior lattice, L outside points above
+         * (none above the open top). */
+        long cnt[3] = {1, 1, 1}, nin[3] = {0, 0, 0}, nlo[3] = {0, 0, 0}, idx[3] = {0, 0, 0};
+        for (int k = 0; k < dim; k++) {
+            int open_hi = sc->box_open_top && sim->zhat[k] > 0.5;
+            int open_lo = sc->box_open_top && sim->zhat[k] < -0.5;
+            nin[k] = (long)floor((sc->domain.hi[k] - sc->domain.lo[k]) / sp + 1e-9);
+            nlo[k] = open_lo ? 0 : L;
+            cnt[k] = nlo[k] + nin[k] + (open_hi ? 0 : L);
+        }
+        for (idx[2] = 0; idx[2] < cnt[2] && st == SPH_OK; idx[2]++)
+            for (idx[1] = 0; idx[1] < cnt[1] && st == SPH_OK; idx[1]++)
+                for (idx[0] = 0; idx[0] < cnt[0] && st == SPH_OK; idx[0]++) {
+                    double x[3] = {0, 0, 0};
+                    int outside = 0;
+                    for (int k = 0; k < dim; k++) {
+                        long i = idx[k] - nlo[k];
+                        if (i < 0) {
+                            x[k] = sc->domain.lo[k] + ((double)i + 0.5) * sp;
+                            outside = 1;
+                        } else if (i >= nin[k]) {
+                            x[k] = sc->domain.hi[k] + ((double)(i - nin[k]) + 0.5) * sp;
+                            outside = 1;
+                        } else
+                            x[k] = sc->domain.lo[k] + ((double)i + 0.5) * sp;
+                    }
+                    if (!outside)
+                        continue;
+                    if ((st = append_particle(sim, x, zero, sim->mass0)) == SPH_OK)
+                        ((uint8_t *)fields_data(&sim->reg, sim->f_wall))[sim->reg.n - 1] = 1;
+                }
+    }
+    for (int o = 0; o < sc->nobstacles && st == SPH_OK; o++) {
+        long nper[3];
+        size_t n = lattice_count(&sc->obstacles[o], sp, dim, nper);
+        for (size_t q = 0; q < n && st == SPH_OK; q++) {
+            double x[3] = {0, 0, 0};
+            lattice_point(&sc->obstacles[o], sp, dim, nper, q, x);
+            if ((st = append_particle(sim, x, zero, sim->mass0)) == SPH_OK)
+                ((uint8_t *)fields_data(&sim->reg, sim->f_wall))[sim->reg.n - 1] = 1;
+        }
+    }
+    return st;
 }
 
 static sph_status fill_blocks(sph_sim *sim)
@@ -290,7 +380,11 @@ static sph_status fill_blocks(sph_sim *sim)
             if (rng)
                 for (int k = 0; k < sc->dim; k++)
                     x[k] += sc->jitter * sp * (2.0 * gsl_rng_uniform(rng) - 1.0);
+            if (in_obstacle(sc, x))
+                continue;
             st = append_particle(sim, x, b->velocity, m);
+            if (st == SPH_OK && sc->hydrostatic_start)
+                hydrostatic_density(sim, b, x);
         }
     }
     if (rng)
@@ -364,6 +458,9 @@ static sph_status register_fields(sph_sim *sim)
     sim->f_e = sim->f_de = sim->f_alpha = sim->f_colour = sim->f_normal = sim->f_surface = -1;
     sim->f_xsph = sim->f_vhalf = sim->f_x0 = sim->f_v0 = sim->f_kx = sim->f_kv = -1;
     sim->f_budget = sim->f_nbr = -1;
+    sim->f_wall = sim->f_drho = sim->f_rho0 = sim->f_krho = sim->f_drho_kick = -1;
+    /* Under the continuity equation the density is state: restart needs it. */
+    const unsigned rho_state = sim->pass.continuity ? FIELD_RESTART : 0;
     unsigned out_rho = want_output(sc, "density") ? FIELD_OUTPUT : 0;
     unsigned out_p = want_output(sc, "pressure") ? FIELD_OUTPUT : 0;
     unsigned out_a = (sc->nfields > 0 && want_output(sc, "acceleration")) ? FIELD_OUTPUT : 0;
@@ -372,7 +469,7 @@ static sph_status register_fields(sph_sim *sim)
              add_field(sim, &sim->f_mass, "mass", "kg", FIELD_F64, 1, state) &&
              add_field(sim, &sim->f_id, "id", "1", FIELD_I64, 1, state) &&
              add_field(sim, &sim->f_rho, "density", "kg/m^3", FIELD_F64, 1,
-                       FIELD_SORT | FIELD_HALO | out_rho) &&
+                       FIELD_SORT | FIELD_HALO | out_rho | rho_state) &&
              add_field(sim, &sim->f_p, "pressure", "Pa", FIELD_F64, 1,
                        FIELD_SORT | FIELD_HALO | out_p) &&
              add_field(sim, &sim->f_acc, "acceleration", "m/s^2", FIELD_F64, dim,
@@ -380,6 +477,13 @@ static sph_status register_fields(sph_sim *sim)
              add_field(sim, &sim->f_vol, "volume", "m^3", FIELD_F64, 1, FIELD_SORT) &&
              add_field(sim, &sim->f_pvol, "pressure_volume", "J", FIELD_F64, 1, FIELD_SORT) &&
              add_field(sim, &sim->f_nmask, "neighbour_mask", "1", FIELD_I64, PHYS_MASK_WORDS, 0);
+    if (ok && sim->pass.walls) /* always written: a reader must tell walls from fluid */
+        ok = add_field(sim, &sim->f_wall, "boundary", "1", FIELD_U8, 1, state);
+    if (ok && sim->pass.continuity)
+        ok = add_field(sim, &sim->f_drho, "density_rate", "kg/m^3/s", FIELD_F64, 1, FIELD_SORT);
+    if (ok && sim->pass.kick)
+        ok = add_field(sim, &sim->f_drho_kick, "density_rate_kick", "kg/m^3/s^2", FIELD_F64, 1,
+                       FIELD_SORT);
     if (ok && sim->pass.internal_energy)
         ok = add_field(sim, &sim->f_e, "internal_energy", "J/kg", FIELD_F64, 1, state) &&
              add_field(sim, &sim->f_de, "internal_energy_rate", "W/kg", FIELD_F64, 1, FIELD_SORT);
@@ -408,9 +512,11 @@ static sph_status register_fields(sph_sim *sim)
 static sph_status setup_kernels(sph_sim *sim)
 {
     const scene *sc = &sim->sc;
-    if (!kernel_setup(&sim->kd, sc->k_density, sc->dim, sc->h) ||
-        !kernel_setup(&sim->kp, sc->k_pressure, sc->dim, sc->h) ||
-        !kernel_setup(&sim->kv, sc->k_viscosity, sc->dim, sc->h) ||
+    /* wcsph: one kernel for every sum (the colour field keeps its own). */
+    const int wc = sim->pass.wcsph;
+    if (!kernel_setup(&sim->kd, wc ? sc->k_scheme : sc->k_density, sc->dim, sc->h) ||
+        !kernel_setup(&sim->kp, wc ? sc->k_scheme : sc->k_pressure, sc->dim, sc->h) ||
+        !kernel_setup(&sim->kv, wc ? sc->k_scheme : sc->k_viscosity, sc->dim, sc->h) ||
         !kernel_setup(&sim->kc, sc->k_colour, sc->dim, sc->h))
         return err_set(&sim->err, SPH_ERR_INPUT, "%s: invalid kernel setup (h = %g)", sc->file, sc->h);
     sim->support = sim->kd.support;
@@ -419,7 +525,7 @@ static sph_status setup_kernels(sph_sim *sim)
         if ((i != 1 || sc->use_viscosity) && (i != 2 || sc->use_surface))
             if (ks[i]->support > sim->support)
                 sim->support = ks[i]->support;
-    if (sc->k_density == KERNEL_VISCOSITY)
+    if (!wc && sc->k_density == KERNEL_VISCOSITY)
         return err_set(&sim->err, SPH_ERR_INPUT,
                        "%s: key 'kernel.density': the viscosity kernel is singular at r = 0 and "
                        "cannot sum densities", sc->file);
@@ -435,7 +541,17 @@ static sph_status setup_kernels(sph_sim *sim)
                        "%s: key 'decomposition.axis': axis %c does not exist in %dD", sc->file,
                        'x' + axis, sc->dim);
     sim->slab_axis = axis;
-    if (!cells_setup_axis(&sim->grid, sc->dim, sc->domain.lo, sc->domain.hi, sim->support, axis))
+    /* Wall particles lie outside the domain: the grid covers their layers too. */
+    double glo[3], ghi[3];
+    sim->wall_layers = 0;
+    if (sim->pass.walls)
+        sim->wall_layers = sc->wall_layers > 0 ? sc->wall_layers
+                                               : (int)ceil(sim->support / sc->spacing - 1e-9);
+    for (int k = 0; k < 3; k++) {
+        glo[k] = sc->domain.lo[k] - sim->wall_layers * sc->spacing;
+        ghi[k] = sc->domain.hi[k] + sim->wall_layers * sc->spacing;
+    }
+    if (!cells_setup_axis(&sim->grid, sc->dim, glo, ghi, sim->support, axis))
         return err_set(&sim->err, SPH_ERR_INPUT,
                        "%s: the domain cannot be gridded with cells of %g m (too many cells?)",
                        sc->file, sim->support);
@@ -498,7 +614,11 @@ static sph_status sim_density_pass(sph_sim *sim)
     if (st != SPH_OK)
         return st;
     double t1 = sim_now();
-    physics_density(sim);
+    sim->mask_valid = 0;
+    if (sim->pass.summation) {
+        physics_density(sim);
+        sim->mask_valid = 1;
+    }
     physics_eos(sim);
     double t2 = sim_now();
     sim->timer[SIM_T_DENSITY] += t2 - t1;
@@ -511,6 +631,21 @@ static sph_status sim_density_pass(sph_sim *sim)
     const int refresh[2] = {sim->f_rho, sim->f_p};
     st = decomp_halo_refresh(sim, refresh, 2);
     sim->timer[SIM_T_COMM] += sim_now() - t2;
+    if (st == SPH_OK && sim->pass.adami) {
+        /* The walls read the fluid's pressure, halo copies included, so they come after the
+         * refresh, and their own copies need one more. */
+        double t3 = sim_now();
+        physics_wall_pressure(sim);
+        double t4 = sim_now();
+        sim->timer[SIM_T_DENSITY] += t4 - t3;
+        st = comm_agree(sim->pass_failed ? err_set(&sim->err, SPH_ERR_RUNTIME,
+                                                   "out of memory for neighbour lists")
+                                         : SPH_OK,
+                        &sim->err);
+        if (st == SPH_OK)
+            st = decomp_halo_refresh(sim, refresh, 2);
+        sim->timer[SIM_T_COMM] += sim_now() - t4;
+    }
     return st;
 }
 
@@ -533,6 +668,21 @@ sph_status sim_rates(sph_sim *sim)
                                                    "out of memory for neighbour lists")
                                          : SPH_OK,
                         &sim->err);
+        if (st == SPH_OK && sim->pass.kick) {
+            double t1 = sim_now();
+            const int refresh[1] = {sim->f_acc};
+            st = decomp_halo_refresh(sim, refresh, 1);
+            double t2 = sim_now();
+            sim->timer[SIM_T_COMM] += t2 - t1;
+            if (st == SPH_OK) {
+                physics_continuity_kick(sim);
+                sim->timer[SIM_T_FORCES] += sim_now() - t2;
+                st = comm_agree(sim->pass_failed ? err_set(&sim->err, SPH_ERR_RUNTIME,
+                                                           "out of memory for neighbour lists")
+                                                 : SPH_OK,
+                                &sim->err);
+            }
+        }
     }
     decomp_halo_strip(sim);
     return st;
@@ -720,6 +870,8 @@ static void observe(sph_sim *sim)
     const int dim = sim->sc.dim;
     const double *v = fields_data(r, sim->f_vel), *x = fields_data(r, sim->f_pos);
     const double *m = fields_data(r, sim->f_mass);
+    /* Wall particles are fixed: their energy is no part of the fluid's. */
+    const uint8_t *wall = sim->f_wall >= 0 ? fields_data(r, sim->f_wall) : NULL;
     double *buf = r->scratch;
     sph_energy *e = &sim->energy;
 #pragma omp parallel for schedule(static) if(n >= SPH_PAR_MIN)
@@ -727,7 +879,7 @@ static void observe(sph_sim *sim)
         double vv = 0.0;
         for (int k = 0; k < dim; k++)
             vv += v[i * (size_t)dim + k] * v[i * (size_t)dim + k];
-        buf[i] = 0.5 * m[i] * vv;
+        buf[i] = wall && wall[i] ? 0.0 : 0.5 * m[i] * vv;
     }
     e->kinetic = sim_sum(buf, n);
 #pragma omp parallel for schedule(static) if(n >= SPH_PAR_MIN)
@@ -735,7 +887,7 @@ static void observe(sph_sim *sim)
         double h = 0.0;
         for (int k = 0; k < dim; k++)
             h += (x[i * (size_t)dim + k] - sim->sc.floor_point[k]) * sim->zhat[k];
-        buf[i] = m[i] * sim->g * h;
+        buf[i] = wall && wall[i] ? 0.0 : m[i] * sim->g * h;
     }
     e->potential = sim_sum(buf, n);
     e->internal = 0.0;
@@ -760,8 +912,9 @@ static void observe(sph_sim *sim)
 #pragma omp parallel for reduction(min : amin) schedule(static) if(n >= SPH_PAR_MIN)
         for (size_t i = 0; i < n; i++)
             amin = al[i] < amin ? al[i] : amin;
-        const double ng = (double)sim->n_global;
-        e->alpha_mean = sim_sum(al, n) / ng;
+        /* Walls hold alpha = 1 and take no part: the mean is over the fluid. */
+        const double ng = sim->n_global > sim->n_walls ? (double)(sim->n_global - sim->n_walls) : 1.0;
+        e->alpha_mean = (sim_sum(al, n) - (double)sim->n_walls) / ng;
         e->alpha_min = comm_min_d(amin);
         e->alpha_clamped_fraction = (double)comm_sum_l((int64_t)sim->stats.alpha_clamped) / ng;
     }
@@ -795,9 +948,11 @@ static sph_status check_state(sph_sim *sim)
     const double slack = sim->support;
     const int dom = sc->check_domain;
     const double rmin = sc->check_density_min, rmax = sc->check_density_max;
+    const uint8_t *wall = sim->f_wall >= 0 ? fields_data(r, sim->f_wall) : NULL;
 #pragma omp parallel for reduction(min : bad_nan, bad_dom, bad_rho) schedule(static) if(n >= SPH_PAR_MIN)
     for (size_t i = 0; i < n; i++) {
         int finite = 1, outside = 0;
+        const int fluid = !(wall && wall[i]); /* walls lie outside the domain, at rest */
         for (int k = 0; k < dim; k++) {
             double xi = x[i * (size_t)dim + k], vi = v[i * (size_t)dim + k];
             finite &= isfinite(xi) && isfinite(vi);
@@ -808,9 +963,10 @@ static sph_status check_state(sph_sim *sim)
         }
         if (!finite && i < bad_nan)
             bad_nan = i;
-        if (dom && outside && i < bad_dom)
+        if (dom && fluid && outside && i < bad_dom)
             bad_dom = i;
-        if (((rmin > 0 && rho[i] < rmin) || (rmax > 0 && rho[i] > rmax) || !isfinite(rho[i])) &&
+        if (((fluid && ((rmin > 0 && rho[i] < rmin) || (rmax > 0 && rho[i] > rmax))) ||
+             !isfinite(rho[i])) &&
             i < bad_rho)
             bad_rho = i;
     }
@@ -987,7 +1143,18 @@ sph_status sph_sim_init(sph_sim *sim, const sph_run_options *options, const char
     }
     snprintf(sim->out_dir, sizeof sim->out_dir, "%s", sim->opt.out_dir ? sim->opt.out_dir : "");
 
-    sim->pass.viscosity = sc->use_viscosity && sc->viscosity > 0.0;
+    sim->pass.wcsph = sc->scheme == SCHEME_WCSPH;
+    sim->pass.summation = !sim->pass.wcsph || sc->density == DENSITY_SUMMATION;
+    sim->pass.continuity = !sim->pass.summation;
+    sim->pass.walls = sc->wall_particles != WALLP_NONE && (sc->box_walls || sc->nobstacles > 0);
+    sim->pass.adami = sim->pass.walls && sc->wall_particles == WALLP_ADAMI;
+    sim->pass.kick = sim->pass.continuity &&
+                     (sc->integrator == INTEG_EULER || sc->integrator == INTEG_LEAPFROG ||
+                      sc->integrator == INTEG_BOUNDED);
+    sim->pass.viscosity = sc->use_viscosity &&
+                          (sim->pass.wcsph ? sc->av_alpha > 0.0 : sc->viscosity > 0.0);
+    sim->c0 = sc->sound_speed;
+    sim->tait_b = sc->sound_speed * sc->sound_speed * sc->rest_density / sc->eos_gamma;
     sim->pass.xsph = sc->use_xsph && sc->xsph_eps > 0.0;
     sim->pass.internal_energy = sc->use_internal_energy;
     sim->pass.surface = sc->use_surface;
@@ -1000,7 +1167,14 @@ sph_status sph_sim_init(sph_sim *sim, const sph_run_options *options, const char
 
     if ((st = setup_kernels(sim)) != SPH_OK || (st = register_fields(sim)) != SPH_OK)
         return st;
-    sim->mass0 = sc->mass > 0 ? sc->mass : lattice_mass(sim);
+    /* The integrated density needs no lattice normalisation: m = rho_0 s^dim keeps the
+     * momentum equation's lattice moment free of the kernel's lattice-sum error. */
+    if (sc->mass > 0)
+        sim->mass0 = sc->mass;
+    else if (sim->pass.continuity)
+        sim->mass0 = sc->rest_density * pow(sc->spacing, sc->dim);
+    else
+        sim->mass0 = lattice_mass(sim, sim->pass.wcsph ? sc->rest_density : sc->mass_density);
     sim->dt = sc->dt;
     sim->last_snapshot_step = -1;
 
@@ -1008,7 +1182,8 @@ sph_status sph_sim_init(sph_sim *sim, const sph_run_options *options, const char
         if ((st = restore(sim, restart_file)) != SPH_OK)
             return st;
     } else {
-        if ((st = fill_blocks(sim)) != SPH_OK || (st = emit(sim, 0.0)) != SPH_OK)
+        if ((st = fill_blocks(sim)) != SPH_OK || (st = fill_walls(sim)) != SPH_OK ||
+            (st = emit(sim, 0.0)) != SPH_OK)
             return st;
         if (sim->reg.n == 0 && sc->nemitters == 0)
             return err_set(&sim->err, SPH_ERR_INPUT, "%s: the fluid blocks hold no particle "
@@ -1027,6 +1202,14 @@ sph_status sph_sim_init(sph_sim *sim, const sph_run_options *options, const char
         return st;
     sim->balanced_step = sim->step;
     sim->first_step = sim->step;
+    sim->n_walls = 0;
+    if (sim->pass.walls) {
+        const uint8_t *w = fields_data(&sim->reg, sim->f_wall);
+        int64_t nw = 0;
+        for (size_t i = 0; i < sim->reg.n; i++)
+            nw += w[i];
+        sim->n_walls = (size_t)comm_sum_l(nw); /* walls never move: counted once */
+    }
     update_external(sim);
     /* Every rank, with particles or not: the pass holds collectives. */
     if ((st = sim_density_only(sim)) != SPH_OK)

@@ -29,6 +29,12 @@ enum { SIM_T_SORT = 0, SIM_T_DENSITY, SIM_T_FORCES, SIM_T_INTEGRATE, SIM_T_WALLS
 
 typedef struct sim_passes {
     int viscosity, xsph, internal_energy, surface;
+    int wcsph;      /* scheme.name wcsph: Tait EOS and the wcsph force loop */
+    int summation;  /* the density pass runs (graphics, or wcsph with summation) */
+    int continuity; /* rho is integrated from d rho/dt (f_drho) */
+    int walls;      /* wall particles exist (f_wall) */
+    int adami;      /* wall pressure extrapolated from the fluid */
+    int kick;       /* continuity with a one-stage integrator: the kick pass runs */
 } sim_passes;
 
 typedef struct sim_step_stats {
@@ -54,12 +60,23 @@ struct sph_sim {
     int f_nbr;                  /* neighbours in the density sum, self included (diagnostic) */
     int f_vol, f_pvol;          /* m/rho and p m/rho, per rate evaluation (pair loop inputs) */
     int f_nmask;                /* density-pass neighbour bits reused by the force pass */
+    int f_wall;                 /* 1 = wall particle (boundary particles), else 0 */
+    int f_drho;                 /* continuity: d rho / dt */
+    int f_drho_kick;            /* continuity, one-stage integrators: its rate along the kick */
+    int f_rho0, f_krho;         /* continuity with a multi-stage integrator: stage scratch */
 
     kernel_t kd, kp, kv, kc; /* density, pressure, viscosity, colour kernels */
     double support;          /* largest support: the cell size */
     cells_grid grid;
     sim_passes pass;
     int pass_failed; /* a pass could not get scratch memory */
+    int mask_valid;  /* f_nmask holds this rates call's density neighbours */
+
+    /* wcsph constants */
+    double c0;        /* sound speed, m/s */
+    double tait_b;    /* B = c0^2 rho0 / gamma, Pa */
+    int wall_layers;  /* layers of wall particles outside the walled faces */
+    size_t n_walls;   /* wall particles over all ranks */
 
     double g;          /* |gravity| */
     double zhat[3];    /* -gravity / |gravity| (0 when no gravity) */
