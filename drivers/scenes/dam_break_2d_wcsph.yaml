@@ -22,7 +22,10 @@ scheme:
   kernel: wendland_c2
   # 0 = 10 x sqrt(2 g 2a) = 15.0 m/s: Mach 0.1 at the surge, density within 1 %.
   sound_speed: 0
-  artificial_viscosity: 0.02
+  # alpha = 0.1: with 0.02 the thin surge tip runs 0.2 in Z ahead of the measured front at
+  # a/40 (front RMS 0.22); 0.1 damps it (0.095). Martin & Moyce's gate and floor slow their
+  # front; the model has neither.
+  artificial_viscosity: 0.1
   density: continuity
   delta: 0.1
   hydrostatic_start: true

@@ -6,8 +6,8 @@
 # Weakly-compressible SPH: Tait equation of state, continuity density with delta-SPH,
 # Wendland C2 kernel (h = 1.3 spacings, support 2.6 spacings), Monaghan artificial viscosity,
 # wall particles (Adami, Hu & Adams 2012) outside the tank faces and filling the box.
-# spacing 0.0322 m: 38 x 31 x 17 = 20 026 water particles, WALLS wall particles;
-# STEPS steps to t = 2 s (bench/validation/README.md: the run time).
+# spacing 0.025 m: 49 x 40 x 22 = 43 120 water particles and 60 828 wall particles (3 layers
+# on the floor and the four sides, 576 in the box); about 12 000 steps to t = 2 s.
 scene:
   name: spheric_test2
   dimension: 3
@@ -22,21 +22,20 @@ walls:
   # The collision put-back stays as a safety net behind the wall particles.
   restitution: 0.01
 fluid:
-  # 0.0322 m = 3.22 / 100: the wall lattice runs unbroken along the tank (its faces hold
-  # whole spacings: 100 x 31), the box's 0.161 m is 5 spacings, and the column is
-  # 38 x 31 x 17 spacings = 1.2236 x 0.9982 x 0.5474 m (1.228 x 1.0 x 0.55 less 0.4 %, 0.2 %
-  # and 0.5 %). The finest such spacing whose 2 s run fits in half an hour on 2 cores
-  # (bench/validation/README.md).
-  spacing: 0.0322
+  # 0.025 m: the column is 49 x 40 x 22 spacings = 1.225 x 1.0 x 0.55 m (1.228 less 0.2 %),
+  # 22 particles deep. The finest spacing on which both the depth 0.55 and the width 1.0
+  # are whole (0.05 / k); the next, 0.0167, would take five times as long. The full run
+  # takes about a quarter of an hour on 2 idle cores (bench/validation/README.md).
+  spacing: 0.025
   rest_density: 1000
   blocks:
     # The column on that lattice (bench/validation/spheric2.py builds it the same way for
-    # any spacing): flush with the back wall x = 3.22, so the door is at 1.9964 (1.992 in
-    # the experiment); centred across the tank; 17 layers deep.
-    - lo: [1.9964, 0.0009, 0]
-      hi: [3.22, 0.9991, 0.5474]
+    # any spacing): flush with the back wall x = 3.22, so the door is at 1.995 (1.992 in
+    # the experiment); the full width; 22 layers deep.
+    - lo: [1.995, 0, 0]
+      hi: [3.22, 1.0, 0.55]
 kernel:
-  h_factor: 1.3     # h = 0.0419 m, support 2h = 0.0837 m (about 75 neighbours)
+  h_factor: 1.3     # h = 0.0325 m, support 2h = 0.065 m (about 75 neighbours)
 scheme:
   name: wcsph
   kernel: wendland_c2
@@ -46,11 +45,13 @@ scheme:
   # column the lattice fills.
   sound_speed: 33.0
   eos_exponent: 7
-  # Monaghan alpha: enough to keep the pressure field smooth at c0 = 33 m/s without the
-  # spread front of alpha = 0.1 (0.01-0.05 is the range used for this case).
+  # Monaghan alpha, the low end of the 0.01-0.05 used for this case: the least added
+  # dissipation (its viscosity, about alpha c0 h / 10 = 2e-3 m^2/s, is still 2 000 times
+  # water's) with which the run stays stable.
   artificial_viscosity: 0.02
-  # Continuity density does not lose mass near the free surface and the walls as summation
-  # does; delta-SPH's density diffusion removes the pressure noise it would carry.
+  # Continuity density: no deficit at the free surface, where a summation density reads
+  # low; delta-SPH's density diffusion damps the pressure noise the continuity equation
+  # carries.
   density: continuity
   delta: 0.1
   # The column starts at rest in its hydrostatic state (rho from p = rho_0 g (H - z)), so
@@ -64,19 +65,21 @@ boundary:
   obstacles:
     # The box, 0.161 x 0.403 x 0.161 m on the floor, x from 0.6635 to 0.8245; P1-P4 sit on
     # its face x = 0.8245, the one the surge strikes. Filled with wall particles at
-    # lo + (i + 1/2) s: 5 x 13 x 5, the 0.403 m width (12.5 spacings) rounded to 13
-    # (0.4186 m, y from 0.2872 to 0.7058), centred on the box's y = 0.4965.
-    - lo: [0.6635, 0.2872, 0]
-      hi: [0.8245, 0.7058, 0.161]
+    # lo + (i + 1/2) s, each size rounded to whole spacings: 6 x 16 x 6 = 0.15 x 0.40 x
+    # 0.15 m, the face kept at x = 0.8245, centred on the box's y = 0.4965, on the floor.
+    - lo: [0.6745, 0.2965, 0]
+      hi: [0.8245, 0.6965, 0.15]
 physics:
   gravity: [0, 0, -9.81]
   # Under wcsph this turns on the artificial viscosity (fluid.viscosity is not used).
   viscosity: true
 integrator:
-  # Semi-implicit Euler (4.16, 4.17), the step chosen each step by the CFL rule
+  # Leap-frog (4.18-4.20): with semi-implicit Euler the total energy of this scene grows
+  # from the impact on the box on (by 9 % at t = 0.6 s at spacing 0.0322) until the run
+  # blows up; leap-frog's only loses energy. The step is chosen each step by the CFL rule
   # dt = cfl min(h / (c0 + |v|max), sqrt(h / |a|max)): with cfl 0.2 the acoustic number
-  # c0 dt / h stays below 0.2 (dt <= 2.5e-4 s here).
-  name: euler
+  # c0 dt / h stays below 0.2 (dt <= 2.0e-4 s here, about 12 000 steps).
+  name: leapfrog
   adaptive: true
   cfl: 0.2
   dt: 1.0e-3        # the largest step; the CFL rule is always below it

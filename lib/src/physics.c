@@ -31,8 +31,15 @@ void physics_eos(sph_sim *sim)
     if (sim->pass.wcsph) {
         const double b = sim->tait_b, rho0 = sim->sc.rest_density, gam = sim->sc.eos_gamma;
         const int clampw = sim->sc.clamp_pressure;
+        /* Dynamic walls never go below rho_0: a wall in tension would hold the fluid that
+         * leaves it (the rule of DualSPHysics' dynamic boundaries). Adami walls are set from
+         * the fluid later. */
+        uint8_t *wall = sim->f_wall >= 0 && !sim->pass.adami ? fields_data(&sim->reg, sim->f_wall) : NULL;
+        double *rw = (double *)rho;
 #pragma omp parallel for schedule(static) if(n >= SPH_PAR_MIN)
         for (size_t i = 0; i < n; i++) {
+            if (wall && wall[i] && rw[i] < rho0)
+                rw[i] = rho0;
             double pi = phys_tait_pressure(b, rho0, gam, rho[i]);
             p[i] = clampw && pi < 0.0 ? 0.0 : pi;
         }
