@@ -373,4 +373,27 @@ TEST(WcsphDamBreak, FrontFollowsMartinMoyceAtACoarseResolution)
         EXPECT_LE(z, 1.0 + 2.0 * t + 0.1) << "T = " << t;
 }
 
+TEST(WcsphRun, RestartEqualsUninterruptedAndThreadsAgree)
+{
+    // The integrated density is state: a restart from a snapshot continues bit for bit, with
+    // Adami or dynamic walls, one- and multi-stage integrators; 1 and 2 threads agree.
+    const std::string scene = source_dir() + "/drivers/scenes/dam_break_2d_wcsph.yaml";
+    for (const char *v : {"integrator.name=euler", "integrator.name=rk4",
+                          "boundary.particles=dynamic", "integrator.name=leapfrog"}) {
+        SCOPED_TRACE(v);
+        std::string a = make_temp_dir("wfull"), b = make_temp_dir("wrest"), c = make_temp_dir("wthr"), out;
+        std::string set = std::string(" --set fluid.spacing=0.00286 --set ") + v;
+        ASSERT_EQ(run("OMP_NUM_THREADS=2 " + sph_exe() + " run " + scene + set +
+                      " --steps 40 --snapshot-every 20 --quiet --out " + a, &out), 0) << out;
+        ASSERT_EQ(run("OMP_NUM_THREADS=1 " + sph_exe() + " run " + scene + set +
+                      " --steps 40 --snapshot-every 20 --quiet --out " + c, &out), 0) << out;
+        ASSERT_EQ(run(sph_exe() + " run --restart " + a + "/dam_break_2d_wcsph_000020.h5 --steps 20 " +
+                      "--snapshot-every 20 --quiet --out " + b, &out), 0) << out;
+        std::string f = "/dam_break_2d_wcsph_000040.h5";
+        ASSERT_TRUE(file_exists(b + f));
+        EXPECT_EQ(run("h5diff " + a + f + " " + b + f, &out), 0) << out;
+        EXPECT_EQ(run("h5diff " + a + f + " " + c + f, &out), 0) << out;
+    }
+}
+
 } // namespace

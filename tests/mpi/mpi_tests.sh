@@ -79,6 +79,33 @@ equivalence_adaptive_leapfrog)
     equivalence adaptive "$scenes/pushed_block.yaml" 200 --set integrator.name=leapfrog \
         --set integrator.adaptive=true --set decomposition.axis=x
     ;;
+equivalence_wcsph)
+    # The weakly-compressible scheme: Adami walls (a second halo refresh of the wall
+    # pressures), continuity with delta-SPH and the kick pass (a halo refresh of the
+    # accelerations), wall particles on the slab boundaries.
+    equivalence wcsph "$scenes/dam_break_2d_wcsph.yaml" 200 --set decomposition.axis=x \
+        --set decomposition.balance_interval=7
+    ;;
+equivalence_wcsph_dynamic_rk4)
+    # Dynamic walls, summed density and a multi-stage integrator, in 3D with an obstacle.
+    cat > column3d.yaml <<'Y'
+scene: {name: column3d, dimension: 3}
+domain: {lo: [0, 0, 0], hi: [0.4, 0.2, 0.3]}
+walls: {open_top: true}
+fluid:
+  spacing: 0.025
+  rest_density: 1000
+  blocks: [{lo: [0, 0, 0], hi: [0.2, 0.2, 0.2]}]
+scheme: {name: wcsph, density: summation, artificial_viscosity: 0.1}
+boundary:
+  particles: dynamic
+  obstacles: [{lo: [0.3, 0.05, 0], hi: [0.35, 0.15, 0.05]}]
+integrator: {name: rk4, dt: 2e-4}
+run: {end_time: 1}
+Y
+    equivalence wcsph_dynamic_rk4 column3d.yaml 60 --set decomposition.axis=x \
+        --set decomposition.balance_interval=9
+    ;;
 halo)
     # Every particle's neighbour count in the density sum equals the brute-force count over
     # all particles, for 3 ranks.
