@@ -388,6 +388,9 @@ static void PHYS_FN(forces_wcsph)(sph_sim *sim)
         fe[q] = sim->fext[q];
     const double ach = sim->sc.av_alpha * sim->c0 * k.h, h2 = k.h * k.h;
     const double thr = sim->sc.surface_threshold;
+    /* Wendland C2, the default, has dW/dr / r = (cg / h) (1 - q/2)^3: no division per pair. */
+    const int wend = k.kind == KERNEL_WENDLAND;
+    const double wcg = k.cg / k.h, wih = 0.5 / k.h;
     double fneg[DIM];
     for (int q = 0; q < DIM; q++)
         fneg[q] = -sim->fext[q];
@@ -446,7 +449,12 @@ static void PHYS_FN(forces_wcsph)(sph_sim *sim)
                         continue; /* coincident particles: no direction for a gradient */
                     const double rr = sqrt(r2);
                     const double *dx = b.dx + q * DIM, *vj = v + (size_t)j * DIM;
-                    const double dwr = kernel_dwdr(&k, rr) / rr;
+                    double dwr;
+                    if (wend) {
+                        const double d = 1.0 - wih * rr;
+                        dwr = wcg * d * d * d;
+                    } else
+                        dwr = kernel_dwdr(&k, rr) / rr;
                     double vdx = 0.0;
                     for (int a = 0; a < DIM; a++)
                         vdx += (vi[a] - vj[a]) * dx[a];
@@ -542,6 +550,20 @@ static void PHYS_FN(wall_pressure)(sph_sim *sim)
                 continue;
             uint32_t rb[CELLS_MAX_RANGES], re[CELLS_MAX_RANGES];
             const int nr = cells_neighbour_ranges(g, c, rb, re);
+            /* Most walls have no fluid within reach: one scan of the cell's candidates
+             * settles them all at p = 0, rho = rho_0 without a neighbour list each. */
+            uint32_t nf = 0;
+            for (int r = 0; r < nr; r++)
+                for (uint32_t j = rb[r]; j < re[r]; j++)
+                    nf += 1u - wall[j];
+            if (nf == 0) {
+                for (uint32_t i = cb; i < ce; i++)
+                    if (wall[i]) {
+                        p[i] = 0.0;
+                        rho[i] = rho0;
+                    }
+                continue;
+            }
             if (!PHYS_FN(nbuf_fit)(&b, PHYS_FN(candidates)(rb, re, nr))) {
                 failed = 1;
                 continue;
@@ -600,6 +622,8 @@ static void PHYS_FN(continuity_kick)(sph_sim *sim)
     const kernel_t k = sim->kp;
     const double s2 = sim->support * sim->support;
     const int adami = sim->pass.adami;
+    const int wend = k.kind == KERNEL_WENDLAND;
+    const double wcg = k.cg / k.h, wih = 0.5 / k.h;
     double fe[DIM];
     for (int q = 0; q < DIM; q++)
         fe[q] = sim->fext[q];
@@ -634,7 +658,13 @@ static void PHYS_FN(continuity_kick)(sph_sim *sim)
                     double adx = 0.0;
                     for (int a = 0; a < DIM; a++)
                         adx += (ai[a] - (acc[(size_t)j * DIM + a] + fe[a])) * dx[a];
-                    sum += phys_continuity(m[j], adx, kernel_dwdr(&k, rr) / rr);
+                    double dwr;
+                    if (wend) {
+                        const double d = 1.0 - wih * rr;
+                        dwr = wcg * d * d * d;
+                    } else
+                        dwr = kernel_dwdr(&k, rr) / rr;
+                    sum += phys_continuity(m[j], adx, dwr);
                 }
                 out[i] = sum;
             }
