@@ -3,7 +3,7 @@
 // the energy-bounded integrator's mechanical energy K+P never exceeds its start plus what the
 // log says entered or left the system (scheduled-force work in, wall losses out).
 //
-// Not asserted here, because they do not hold with the shipped scenes (see
+// Not asserted here for the graphics scheme, because they do not hold with the shipped scenes (see
 // bench/validation/seed_energy.py, which measures them): the reference run's "alpha stays near
 // 1 and Euler and energy-bounded agree" (mean alpha is about 0.45 and K+P differs by about 15 %
 // of the start energy), and the dt stress's "mean alpha falls below 0.2" (it is about 0.8).
@@ -49,11 +49,12 @@ std::map<std::string, std::vector<double>> read_energy_csv(const std::string &pa
 
 // Runs a shipped scene for its full length with the given integrator; returns its energy log.
 std::map<std::string, std::vector<double>> run_scene(const std::string &scene,
-                                                     const std::string &integrator)
+                                                     const std::string &integrator,
+                                                     const std::string &sets = "")
 {
     std::string d = make_temp_dir("seed_claims"), out;
     std::string stem = scene.substr(0, scene.rfind('.'));
-    int rc = run("OMP_NUM_THREADS=2 " + sph_exe() + " run " + scene_path(scene) +
+    int rc = run("OMP_NUM_THREADS=2 " + sph_exe() + " run " + scene_path(scene) + sets +
                      " --set integrator.name=" + integrator +
                      " --set output.interval=0 --quiet --out " + d,
                  &out);
@@ -113,6 +114,36 @@ TEST(SeedClaims, DtStressEnergyBoundedStaysWithinItsBound)
     auto e = run_scene("block_in_box_dt_stress.yaml", "energy-bounded");
     ASSERT_EQ(e["step"].size(), 201u) << "the scene runs 200 steps";
     EXPECT_LE(max_bound_excess(e), 1e-9);
+}
+
+// The reference scene with the weakly-compressible scheme (rho_0 = the block's lattice
+// density 1250 kg/m^2, c_0 = 15 m/s, Adami walls, dt = 5e-4 for the acoustic limit): the
+// fluid now has a rest state, the pressure no longer drives it apart, and the seed's
+// reference claim holds: alpha stays near 1 (measured mean 0.96) and the two integrators
+// end the run with nearly the same mechanical energy (measured 0.180 and 0.184 of the start;
+// mid-run, while the block splashes, they differ by up to 23 % of the start).
+const char *kWcsphReference =
+    " --set scheme.name=wcsph --set fluid.rest_density=1250 --set kernel.h_factor=1.3"
+    " --set scheme.sound_speed=15 --set scheme.artificial_viscosity=0.1"
+    " --set boundary.particles=adami --set physics.xsph=false --set integrator.dt=5e-4";
+
+TEST(SeedClaims, ReferenceAlphaStaysNearOneWithTheWeaklyCompressibleScheme)
+{
+    auto eb = run_scene("block_in_box.yaml", "energy-bounded", kWcsphReference);
+    auto eu = run_scene("block_in_box.yaml", "euler", kWcsphReference);
+    ASSERT_EQ(eb["step"].size(), 8001u);
+    ASSERT_EQ(eu["step"].size(), 8001u);
+    const std::vector<double> &am = eb["alpha_mean"];
+    double mean = 0.0;
+    for (size_t i = 1; i < am.size(); i++)
+        mean += am[i];
+    mean /= (double)(am.size() - 1);
+    EXPECT_GT(mean, 0.9);
+    EXPECT_LE(max_bound_excess(eb), 1e-9);
+    const double start = eb["kinetic"][0] + eb["potential"][0];
+    const double end_b = eb["kinetic"].back() + eb["potential"].back();
+    const double end_e = eu["kinetic"].back() + eu["potential"].back();
+    EXPECT_NEAR(end_b / start, end_e / start, 0.03);
 }
 
 } // namespace
