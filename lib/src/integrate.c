@@ -122,8 +122,9 @@ static void advance_energy(sph_sim *sim, double dt)
 /* Continuity in the one-stage integrators: rho += dt (d rho/dt + kick dt d(d rho/dt)/dt along
  * the kick), i.e. the rate at the velocity after the kick (kick = 1, Euler and energy-bounded)
  * or at the half step (kick = 1/2, leap-frog), so that density and velocity form a symplectic
- * pair (physics_continuity_kick). The energy-bounded kick is taken at alpha = 1. Adami walls'
- * rates are 0: their density is set from the fluid at the next rates call. */
+ * pair (physics_continuity_kick); the energy-bounded integrator scales the kick by each
+ * particle's alpha (step_bounded). Adami walls' rates are 0: their density is set from the
+ * fluid at the next rates call. */
 static void advance_density(sph_sim *sim, double dt, double kick)
 {
     if (!sim->pass.continuity)
@@ -496,7 +497,15 @@ static sph_status step_bounded(sph_sim *sim, double dt)
     sim->stats.infeasible = infeasible;
     sim->stats.alpha_clamped = clamped;
     advance_energy(sim, dt);
-    advance_density(sim, dt, 1.0);
+    if (sim->pass.continuity) {
+        /* The kick each particle took is alpha_i of the full one: its density follows that
+         * (its neighbours' alphas are not known to this loop; alpha_j = alpha_i is assumed). */
+        double *rho = fields_data(r, sim->f_rho);
+        const double *dr = fields_data(r, sim->f_drho), *dk = fields_data(r, sim->f_drho_kick);
+#pragma omp parallel for schedule(static) if(n >= SPH_PAR_MIN)
+        for (size_t i = 0; i < n; i++)
+            rho[i] += dt * (dr[i] + alpha[i] * dt * dk[i]);
+    }
     return SPH_OK;
 }
 
