@@ -6,6 +6,7 @@
 #                     paraview/check.py (both XDMF readers, 3 time steps, the point arrays)
 #   paraview_render   paraview/render.py on step 20; the PNG must not be blank
 #   paraview_surface  paraview/surface.py (SPH volume interpolator + contour) on step 20
+#   paraview_wcsph    the 2D wcsph dam break (wall particles, their boundary flag), check.py
 # paraview_run sets up the fixture the other two read, so `ctest -R paraview_render` reruns
 # the simulation first.
 find_program(SPH_PVPYTHON pvpython PATHS /usr/bin)
@@ -24,7 +25,7 @@ endforeach()
 
 set(SPH_PV_OUT ${CMAKE_CURRENT_BINARY_DIR}/paraview_out)
 set(SPH_PV_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/run_paraview_check.sh)
-foreach(mode run render surface)
+foreach(mode run render surface wcsph)
   add_test(NAME paraview_${mode}
     COMMAND sh ${SPH_PV_SCRIPT} ${mode} $<TARGET_FILE:sph_driver> "${SPH_PVPYTHON}"
             "${SPH_XVFB_RUN}" "${SPH_PYTHON3}" ${PROJECT_SOURCE_DIR} ${SPH_PV_OUT})

@@ -9,6 +9,8 @@
 #       paraview/render.py on step 20, then the PNG must not be blank
 #   run_paraview_check.sh surface SPH PVPYTHON XVFB_RUN PYTHON3 SRC OUT
 #       paraview/surface.py on step 20, then the PNG must not be blank
+#   run_paraview_check.sh wcsph   SPH PVPYTHON XVFB_RUN PYTHON3 SRC OUT
+#       the 2D wcsph dam break (wall particles) for 20 steps, then paraview/check.py
 set -u
 mode=$1 sph=$2 pvpython=$3 xvfb=$4 python3=$5 src=$6 out=$7
 series="$out/dam_break_3d.xdmf"
@@ -88,6 +90,16 @@ surface)
     pv "$src/paraview/surface.py" "$series" --step 20 --out "$out/surface.png" ||
         fail "paraview/surface.py failed"
     png_check "$out/surface.png"
+    ;;
+wcsph)
+    # The weakly-compressible scheme's outputs: wall particles and their `boundary` flag.
+    w="$out/../paraview_wcsph"
+    rm -rf "$w" && mkdir -p "$w" || fail "cannot create $w"
+    "$sph" run "$src/drivers/scenes/dam_break_2d_wcsph.yaml" --steps 20 --snapshot-every 10 \
+        --set fluid.spacing=0.004 --out "$w" || fail "sph run exited with $?"
+    pv "$src/paraview/check.py" "$w/dam_break_2d_wcsph.xdmf" --steps 3 \
+        --arrays velocity,density,pressure,mass,id,boundary ||
+        fail "paraview/check.py failed on the wcsph series"
     ;;
 *)
     fail "unknown mode '$mode'"
