@@ -5,9 +5,10 @@ survives, through the sph program and its failure detectors.
 For every integrator (euler, modified-euler, midpoint, rk4, leapfrog, energy-bounded, and the
 CFL-adaptive euler and leapfrog, integrator.adaptive=true with integrator.dt as the largest
 step) and every cell of a grid of integrator.dt against fluid.mass, runs the scene with
-checks.energy_factor (default 10) and checks.density_max = DENSITY_FACTOR x the initial
-density scale fluid.mass / fluid.spacing^dimension, for run.end_time (default 4 s) with a
-run.max_steps cap. A cell is "stable" when the run reaches run.end_time (its last step
+checks.energy_factor (default 10) and a density band (graphics: up to DENSITY_FACTOR x the
+initial density scale fluid.mass / fluid.spacing^dimension; wcsph: rho_0 / 10 to 10 rho_0),
+for run.end_time (default 4 s) with a run.max_steps cap. --scheme wcsph runs the same block
+with the weakly-compressible scheme and Adami wall particles (SCHEMES below). A cell is "stable" when the run reaches run.end_time (its last step
 that fits), "capped" when it stops at the step cap first (an adaptive step far below integrator.dt), otherwise the check
 that stopped it ("energy", "density", "domain", "non-finite"), with the step; "timeout" when
 the process exceeds --timeout seconds.
@@ -47,6 +48,22 @@ REPO = Path(__file__).resolve().parents[2]
 # "graphics" is the seed's model as the shipped scenes define it (nothing to set).
 SCHEMES = {
     "graphics": [],
+    # The weakly-compressible scheme on the same block: rho_0 = the block's lattice density
+    # 1.125 / 0.03^2 = 1250 kg/m^2 (so the scene's mass is the one that matches it and the
+    # mass axis stresses the force scale as in the seed), Wendland C2 at h = 1.3 spacings,
+    # continuity density with delta-SPH, Adami wall particles. c_0 = 5 m/s (not 10 x the
+    # 4.6 m/s free-fall speed) puts the acoustic limit dt ~ 0.2 h / c_0 = 1.6e-3 s inside the
+    # dt axis, so the map shows where it lies for each integrator.
+    "wcsph": ["scheme.name=wcsph", "fluid.rest_density=1250", "kernel.h_factor=1.3",
+              "scheme.sound_speed=15", "scheme.artificial_viscosity=0.1",
+              "boundary.particles=adami", "physics.xsph=false"],
+}
+# Density band of the density check, per scheme: the graphics scheme's summed density
+# scales with the particle mass; the wcsph density stays near rho_0 while the run holds (a
+# splash at Mach 0.6 thins its spray to about half), so a factor 10 either way is a failure.
+DENSITY_BAND = {
+    "graphics": lambda m, spacing, dim: (0.0, DENSITY_FACTOR * m / spacing ** dim),
+    "wcsph": lambda m, spacing, dim: (0.1 * 1250.0, 10.0 * 1250.0),
 }
 
 # (label, integrator.name, adaptive)
@@ -62,6 +79,10 @@ INTEGRATORS = [
 ]
 DEFAULT_DTS = np.logspace(np.log10(1e-3), np.log10(5e-2), 8)
 DEFAULT_MASSES = np.logspace(np.log10(1.5e-3), np.log10(1.5e1), 6)
+# The wcsph axes: its acoustic limit (about 1.6e-3 s at c_0 = 15 m/s) inside the dt range,
+# and masses around the one that matches rho_0 (1.125).
+WCSPH_DTS = [2.5e-4, 5e-4, 1e-3, 2e-3, 4e-3, 8e-3]
+WCSPH_MASSES = [0.15, 0.5, 1.125, 3.0, 10.0]
 ENERGY_FACTOR = 10.0
 CAP_FACTOR = 5.0  # default step cap: CAP_FACTOR x end_time / smallest dt
 DENSITY_FACTOR = 100.0
@@ -98,7 +119,7 @@ def last_row(csv_path):
 def run_cell(job):
     """Runs one cell; returns the CSV row as a dict."""
     (sph, scene, scene_name, scheme, sets, label, integ, adaptive, dt, mass, end_time,
-     max_steps, dens_max, workdir, timeout, keep) = job
+     max_steps, dens_band, workdir, timeout, keep) = job
     out = Path(workdir) / ("%s_dt%.3e_m%.3e" % (label, dt, mass))
     cmd = [sph, "run", str(scene), "--out", str(out), "--quiet",
            "--set", "integrator.name=" + integ,
@@ -108,7 +129,8 @@ def run_cell(job):
            "--set", "run.end_time=%g" % end_time,
            "--set", "run.max_steps=%d" % max_steps,
            "--set", "checks.energy_factor=%g" % ENERGY_FACTOR,
-           "--set", "checks.density_max=%.6g" % dens_max,
+           "--set", "checks.density_min=%.6g" % dens_band[0],
+           "--set", "checks.density_max=%.6g" % dens_band[1],
            "--set", "output.interval=0"]
     for s in sets:
         cmd += ["--set", s]
@@ -193,8 +215,9 @@ def main():
     ap.add_argument("--scheme", default="graphics", choices=sorted(SCHEMES))
     ap.add_argument("--scene", default=str(REPO / "drivers" / "scenes" / "block_in_box.yaml"))
     ap.add_argument("--jobs", type=int, default=2, help="sph processes at once (2), 1 thread each")
-    ap.add_argument("--dts", type=floats, default=list(DEFAULT_DTS))
-    ap.add_argument("--masses", type=floats, default=list(DEFAULT_MASSES))
+    ap.add_argument("--dts", type=floats, default=None,
+                    help="time steps (default: per scheme, see DEFAULT_DTS / WCSPH_DTS)")
+    ap.add_argument("--masses", type=floats, default=None, help="particle masses (per scheme)")
     ap.add_argument("--end-time", type=float, default=4.0)
     ap.add_argument("--max-steps", type=int, default=0,
                     help="step cap per run (default: CAP_FACTOR x end-time / smallest dt, so "
@@ -204,6 +227,11 @@ def main():
     ap.add_argument("--timeout", type=float, default=120.0, help="seconds per run")
     ap.add_argument("--keep", action="store_true", help="keep every run's output directory")
     args = ap.parse_args()
+    wc = args.scheme == "wcsph"
+    if args.dts is None:
+        args.dts = WCSPH_DTS if wc else list(DEFAULT_DTS)
+    if args.masses is None:
+        args.masses = WCSPH_MASSES if wc else list(DEFAULT_MASSES)
 
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -224,9 +252,9 @@ def main():
     for label, integ, adaptive in chosen:
         for dt in args.dts:
             for m in args.masses:
-                dens_max = DENSITY_FACTOR * m / spacing ** dim
+                band = DENSITY_BAND[args.scheme](m, spacing, dim)
                 jobs.append((args.sph, scene, scene_name, args.scheme, sets, label, integ,
-                             adaptive, dt, m, args.end_time, max_steps, dens_max, work,
+                             adaptive, dt, m, args.end_time, max_steps, band, work,
                              args.timeout, args.keep))
     t0 = time.monotonic()
     with ThreadPoolExecutor(max_workers=args.jobs) as ex:
@@ -246,10 +274,12 @@ def main():
 
     total = len(args.dts) * len(args.masses)
     print("stability map: scheme %s, %s, %d dt x %d mass cells, end_time %g s, step cap %d, "
-          "energy_factor %g, density_max %g x mass/spacing^%d; %d runs in %.0f s (%d jobs, 1 "
-          "thread each)" % (args.scheme, scene.name, len(args.dts), len(args.masses),
-                            args.end_time, max_steps, ENERGY_FACTOR, DENSITY_FACTOR, dim,
-                            len(rows), elapsed, args.jobs))
+          "energy_factor %g, density band %s; %d runs in %.0f s (%d jobs, 1 thread each)"
+          % (args.scheme, scene.name, len(args.dts), len(args.masses), args.end_time,
+             max_steps, ENERGY_FACTOR,
+             "[0, %g x mass/spacing^%d]" % (DENSITY_FACTOR, dim) if args.scheme == "graphics"
+             else "[%g, %g] kg/m^%d" % (DENSITY_BAND[args.scheme](0, spacing, dim) + (dim,)),
+             len(rows), elapsed, args.jobs))
     print("%-16s %8s   %s" % ("integrator", "stable", "failures by kind"))
     for label in labels:
         rs = [r for r in rows if r["integrator"] == label]
