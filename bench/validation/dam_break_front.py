@@ -32,7 +32,11 @@ Prints the metrics last.
 
 Wall particles (dataset /particles/boundary = 1) are left out of both.
 
-usage: dam_break_front.py --sph PATH [--scene FILE] [--out DIR] [--resolutions 20,40,80,160 | --spacing [S]]
+--n2 1 runs Martin & Moyce's square column instead (the block's top lowered to a; front
+Z = x/a against T = t sqrt(g/a), height H = h/a against tau = t sqrt(g/a), their n^2 = 1
+reference files). In general T = n t sqrt(g/a), H = h / (n^2 a).
+
+usage: dam_break_front.py --sph PATH [--scene FILE] [--n2 2|1] [--out DIR] [--resolutions 20,40,80,160 | --spacing [S]]
                           [--threads 2] [--set KEY=VALUE ...] [--keep]
 """
 import argparse
@@ -63,6 +67,7 @@ SCENE_DT = 1.0e-4
 T_FRONT_MAX = 3.0    # compare the front up to T = 3
 TAU_HEIGHT_MAX = 3.0  # and the height up to tau = 3
 N_SNAPSHOTS = 46
+N2 = 2               # the column's height over its width (--n2)
 
 
 def find_ref(name, user_dir):
@@ -95,6 +100,8 @@ def run_one(sph, n, spacing, outdir, sets, threads, scene=SCENE):
            "--set", "run.end_time=%.17g" % end,
            "--set", "output.interval=%.17g" % interval,
            "--set", "output.fields=[position,id]"]
+    if N2 != 2:
+        cmd += ["--set", "fluid.blocks.0.hi=[%.17g, %.17g]" % (A, N2 * A)]
     for s in sets:
         cmd += ["--set", s]
     env = dict(os.environ, OMP_NUM_THREADS=str(threads))
@@ -117,7 +124,8 @@ def run_one(sph, n, spacing, outdir, sets, threads, scene=SCENE):
         back = x[:, 0] < spacing
         xf = x[floor, 0].max() + 0.5 * spacing if floor.any() else float("nan")
         hb = x[back, 1].max() + 0.5 * spacing if back.any() else 0.0
-        rows.append((t, t * math.sqrt(2 * G / A), xf / A, t * math.sqrt(G / A), hb / (2 * A)))
+        rows.append((t, math.sqrt(N2) * t * math.sqrt(G / A), xf / A, t * math.sqrt(G / A),
+                     hb / (N2 * A)))
     rows.sort()
     return wall, steps, particles, np.array(rows)
 
@@ -146,10 +154,18 @@ def main():
     ap.add_argument("--refdata", default=None, help="directory of the reference CSVs")
     ap.add_argument("--set", action="append", default=[], help="extra override for every run")
     ap.add_argument("--keep", action="store_true", help="keep the snapshots under runs/")
+    ap.add_argument("--n2", type=int, default=2, choices=(1, 2),
+                    help="column height over width: 2 (Tables 2 and 6) or 1 (square column)")
     args = ap.parse_args()
+    global N2
+    N2 = args.n2
 
-    front_ref = read_ref(find_ref("martin_moyce_1952_n2_2_front_table2.csv", args.refdata))
-    height_ref = read_ref(find_ref("martin_moyce_1952_n2_2_height_table6.csv", args.refdata))
+    if N2 == 2:
+        front_ref = read_ref(find_ref("martin_moyce_1952_n2_2_front_table2.csv", args.refdata))
+        height_ref = read_ref(find_ref("martin_moyce_1952_n2_2_height_table6.csv", args.refdata))
+    else:
+        front_ref = read_ref(find_ref("martin_moyce_1952_n2_1_front.csv", args.refdata))
+        height_ref = read_ref(find_ref("martin_moyce_1952_n2_1_height.csv", args.refdata))
     if args.spacing:
         res = [(A / args.spacing, args.spacing)]
     else:
@@ -184,7 +200,7 @@ def main():
         w.writerow(["N", "spacing", "height_over_spacing", "particles", "steps", "wall_s",
                     "front_rms_Z", "front_points", "height_rms_H", "height_points"])
         for r in results:
-            w.writerow(["%g" % r["n"], "%.6g" % r["spacing"], "%g" % (2 * A / r["spacing"]),
+            w.writerow(["%g" % r["n"], "%.6g" % r["spacing"], "%g" % (N2 * A / r["spacing"]),
                         r["particles"], r["steps"], "%.2f" % r["wall"], "%.5f" % r["front_rms"],
                         r["front_points"], "%.5f" % r["height_rms"], r["height_points"]])
 
@@ -196,32 +212,34 @@ def main():
         ax2.plot(c[:, 3], c[:, 4], "-", label="SPH a/%g (RMS %.3f)" % (r["n"], r["height_rms"]))
     tt = np.linspace(0, T_FRONT_MAX + 0.5, 50)
     ax1.plot(tt, 1 + 2 * tt, ":", color="grey", label="Ritter, Z = 1 + 2T")
-    ax1.plot(front_ref[:, 0], front_ref[:, 1], "ko", label="Martin & Moyce, Table 2")
+    ax1.plot(front_ref[:, 0], front_ref[:, 1], "ko",
+             label="Martin & Moyce" + (", Table 2" if N2 == 2 else ", n^2 = 1"))
     ax1.axvline(T_FRONT_MAX, color="grey", lw=0.5)
     ax1.set_xlim(0, T_FRONT_MAX + 0.5)
     ax1.set_ylim(0.9, 5)
-    ax1.set_xlabel("T = t sqrt(2g/a)")
+    ax1.set_xlabel("T = t sqrt(2g/a)" if N2 == 2 else "T = t sqrt(g/a)")
     ax1.set_ylabel("Z = x/a")
-    ax1.set_title("surge front, n^2 = 2")
+    ax1.set_title("surge front, n^2 = %d" % N2)
     ax1.legend(fontsize=8)
-    ax2.plot(height_ref[:, 0], height_ref[:, 1], "ko", label="Martin & Moyce, Table 6")
+    ax2.plot(height_ref[:, 0], height_ref[:, 1], "ko",
+             label="Martin & Moyce" + (", Table 6" if N2 == 2 else ", n^2 = 1"))
     ax2.axvline(TAU_HEIGHT_MAX, color="grey", lw=0.5)
     ax2.set_xlim(0, TAU_HEIGHT_MAX + 0.5)
     ax2.set_xlabel("tau = t sqrt(g/a)")
-    ax2.set_ylabel("H = h/(2a)")
+    ax2.set_ylabel("H = h/(2a)" if N2 == 2 else "H = h/a")
     ax2.set_title("residual height at the back wall")
     ax2.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(out / "dam_break_front.png", dpi=120)
 
     print()
-    print("2D dam break, Martin & Moyce n^2 = 2 (%s; particles = fluid particles)"
-          % Path(args.scene).name)
-    print("%6s %10s %8s %9s %7s %8s %11s %11s" % ("N", "spacing", "2a/dx", "particles",
+    print("2D dam break, Martin & Moyce n^2 = %d (%s; particles = fluid particles)"
+          % (N2, Path(args.scene).name))
+    print("%6s %10s %8s %9s %7s %8s %11s %11s" % ("N", "spacing", "H/dx", "particles",
                                                    "steps", "wall_s", "front_RMS", "height_RMS"))
     for r in results:
         print("%6g %10.5f %8.0f %9d %7d %8.1f %11.4f %11.4f"
-              % (r["n"], r["spacing"], 2 * A / r["spacing"], r["particles"], r["steps"],
+              % (r["n"], r["spacing"], N2 * A / r["spacing"], r["particles"], r["steps"],
                  r["wall"], r["front_rms"], r["height_rms"]))
     if len(results) >= 2:
         ls = np.log([r["spacing"] for r in results])
@@ -250,10 +268,10 @@ def main():
                   % (results[i]["n"], results[i + 1]["n"], results[i + 2]["n"],
                      math.log(dz[i] / dz[i + 1]) / math.log(q),
                      math.log(dh[i] / dh[i + 1]) / math.log(q)))
-    fine = [r for r in results if 2 * A / r["spacing"] >= 50]
+    fine = [r for r in results if N2 * A / r["spacing"] >= 50]
     if fine:
         r = fine[-1]
-        print("target front RMS <= 0.10 at 2a/dx >= 50: %.4f at a/%g -> %s"
+        print("target front RMS <= 0.10 at H/dx >= 50 (H the column height): %.4f at a/%g -> %s"
               % (r["front_rms"], r["n"], "PASS" if r["front_rms"] <= 0.10 else "MISS"))
 
 
