@@ -398,7 +398,8 @@ static const key_def top_keys[] = {
      AT(scene, check_density_max)},
     {.path = "checks.domain", .type = KT_BOOL, .def = "true",
      .doc = "stop when a particle is more than one kernel support outside a walled domain "
-            "face (non-finite positions and velocities always stop the run)",
+            "face, or more than the domain's extent beyond the open top (non-finite "
+            "positions and velocities always stop the run)",
      AT(scene, check_domain)},
 
     {.path = "decomposition.axis", .type = KT_ENUM, .def = "auto", .names = axis_names,

@@ -1,0 +1,593 @@
+#!/usr/bin/python3
+"""Accuracy against cost: scheme x integrator x resolution x time step on the two validation
+cases, the 2D dam break (front against Martin & Moyce, n^2 = 2) and the 2D hydrostatic tank.
+
+Every run is one `sph` process; its cost is the process's wall time divided by the simulated
+time it covered (wall seconds per simulated second), its error the figure the validation
+scripts define (bench/validation/dam_break_front.py, hydrostatic.py; their code computes it,
+through validation_adapter.py):
+
+  dam_break    front RMS in Z = x_front / a at Table 2's points with T <= 3 (also height RMS)
+  hydrostatic  interior RMS of (p - rho_0 g (H - z)) / P and the bottom value mean p / P - 1,
+               from the last snapshot at t = 6 s
+
+A run's outcome is ok, failed (exit 1: a failure check stopped it; the message is kept),
+timeout (--max-wall), unsettled (a tank that hydrostatic.py would not call settled: its
+figures mean nothing), or error (another exit code). Only ok runs enter the Pareto fronts:
+the runs no other run beats in both cost and error.
+
+Time steps (the `step` column): dt*F runs the fixed step F x the scene's dt (scaled with the
+spacing: dam_break_front.py's 1e-4 s at a/40, the tank scenes' dt at 0.02); cflC runs
+integrator.adaptive with integrator.cfl = C and integrator.dt (its cap) = 2 x that step.
+
+Writes to --out: accuracy_vs_speed.csv (one row per run, rewritten after every run),
+accuracy_vs_speed.png (error against cost, log-log, one panel per case and metric, the
+Pareto front drawn), accuracy_vs_speed.txt (the closing tables). Prints progress with an
+estimate of the time left, then, last, the Pareto front of each case and one recommendation
+per budget.
+
+usage: accuracy_vs_speed.py [--quick] [--sph PATH] [--out DIR] [--threads 1] [--jobs 1]
+                            [--max-wall S] [--cases dam_break,hydrostatic]
+                            [--schemes graphics,wcsph] [--integrators euler,...]
+                            [--resolutions a/20,0.05,...] [--set KEY=VALUE ...]
+                            [--dry-run] [--replot] [--keep] [--refdata DIR]
+"""
+import argparse
+import csv
+import math
+import os
+import shutil
+import sys
+import tempfile
+import threading
+import time
+from concurrent.futures import ThreadPoolExecutor, as_completed
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker as mticker  # noqa: E402
+import matplotlib.transforms as mtransforms  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+import yaml  # noqa: E402
+
+sys.dont_write_bytecode = True
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import validation_adapter as va  # noqa: E402
+
+REPO = Path(__file__).resolve().parents[2]
+SCENES = REPO / "drivers" / "scenes"
+
+ALL = ["euler", "modified-euler", "midpoint", "rk4", "leapfrog", "energy-bounded"]
+ONE_STAGE = ["euler", "leapfrog", "energy-bounded"]
+FIXED = ["dt*0.5", "dt*1", "dt*2"]
+
+# The default set: (case, scheme, resolutions, integrators, time steps); every combination
+# within a line is run. Dam-break resolutions are a/N (the column width over N); tank
+# resolutions are spacings that fill the 2 x 0.9 column with whole spacings (0.04 would
+# leave a column 0.88 deep against the metric's H = 0.9). The finer resolutions get the
+# one-stage integrators only: the full cross product would take hours on two cores.
+DEFAULT_PLAN = [
+    ("dam_break", "graphics", ["a/20", "a/40"], ALL, FIXED + ["cfl0.4"]),
+    ("dam_break", "graphics", ["a/80"], ONE_STAGE, ["dt*1", "dt*2"]),
+    ("dam_break", "graphics", ["a/80"], ["rk4"], ["dt*2"]),
+    ("dam_break", "wcsph", ["a/20"], ALL, ["cfl0.2", "cfl0.4"]),
+    ("dam_break", "wcsph", ["a/20"], ["euler"], ["cfl0.1"]),
+    ("dam_break", "wcsph", ["a/40"], ALL, ["cfl0.4"]),
+    ("dam_break", "wcsph", ["a/40"], ONE_STAGE, ["cfl0.2"]),
+    ("dam_break", "wcsph", ["a/80"], ["euler", "leapfrog"], ["cfl0.4"]),
+    ("dam_break", "wcsph", ["a/80"], ["euler"], ["cfl0.2"]),
+    ("hydrostatic", "graphics", ["0.05"], ALL, FIXED + ["cfl0.4"]),
+    ("hydrostatic", "graphics", ["0.025"], ALL, ["dt*1"]),
+    ("hydrostatic", "graphics", ["0.025"], ONE_STAGE, ["dt*2"]),
+    ("hydrostatic", "graphics", ["0.02"], ["euler"], ["dt*1"]),
+    ("hydrostatic", "wcsph", ["0.05"], ALL, ["dt*1", "dt*2", "cfl0.2"]),
+    ("hydrostatic", "wcsph", ["0.05"], ONE_STAGE, ["dt*0.5"]),
+    ("hydrostatic", "wcsph", ["0.025"], ALL, ["dt*2"]),
+    ("hydrostatic", "wcsph", ["0.025"], ONE_STAGE, ["dt*1"]),
+    ("hydrostatic", "wcsph", ["0.02"], ["euler"], ["dt*1"]),
+]
+QUICK_PLAN = [
+    ("dam_break", "graphics", ["a/20"], ["euler", "leapfrog"], ["dt*1"]),
+    ("dam_break", "wcsph", ["a/20"], ["euler", "leapfrog"], ["cfl0.2"]),
+    ("hydrostatic", "graphics", ["0.05"], ["euler", "leapfrog"], ["dt*1"]),
+    ("hydrostatic", "wcsph", ["0.05"], ["euler", "leapfrog"], ["dt*1"]),
+]
+
+SCENE_FILES = {
+    ("dam_break", "graphics"): "dam_break_2d.yaml",
+    ("dam_break", "wcsph"): "dam_break_2d_wcsph.yaml",
+    ("hydrostatic", "graphics"): "hydrostatic_tank.yaml",
+    ("hydrostatic", "wcsph"): "hydrostatic_tank_wcsph.yaml",
+}
+
+# Cost model for the time estimate only (the results never use it): the CPU seconds of an
+# euler run at the reference spacing and the scene's step (at one thread, the wall time on an
+# idle machine), measured on the 2-core development VM (Intel Xeon, Release build), scaled by
+# (ref / spacing)^exponent, by the relative cost of a step of each integrator (1, 2 or 4
+# rate evaluations) and by the number of steps relative to the scene's. cfl_ref: the CFL
+# number whose adaptive step is about the scene's (None: the step is bound by another limit,
+# the tank's viscous one). As the sweep goes, the estimate of what is left is rescaled by the
+# measured / estimated wall time of the finished runs, which absorbs a busy machine.
+COST = {
+    ("dam_break", "graphics"): dict(ref=va.dam.A / 40, wall=3.6, exponent=3.0, cfl_ref=0.4),
+    ("dam_break", "wcsph"): dict(ref=va.dam.A / 40, wall=26.5, exponent=2.7, cfl_ref=0.2),
+    ("hydrostatic", "graphics"): dict(ref=0.02, wall=13.8, exponent=3.0, cfl_ref=None),
+    ("hydrostatic", "wcsph"): dict(ref=0.02, wall=35.0, exponent=2.9, cfl_ref=0.16),
+}
+STEP_COST = {"euler": 1.0, "leapfrog": 1.0, "energy-bounded": 1.2, "modified-euler": 1.7,
+             "midpoint": 1.7, "rk4": 3.2}
+PROCESS_OVERHEAD = 0.1  # s
+# A budget's recommendation is the cheapest run whose error is within this fraction of the
+# lowest error within the budget: a smaller gain is not worth a higher cost.
+REC_TOLERANCE = 0.05
+
+# The panels: (case, metric column, label, absolute value)
+PANELS = [
+    ("dam_break", "front_rms", "front RMS in Z (Martin & Moyce Table 2, T <= 3)", False),
+    ("hydrostatic", "interior_rms", "interior RMS of (p - p_exact) / P", False),
+    ("hydrostatic", "bottom_error", "|bottom value mean p / P - 1|", True),
+]
+CASE_TITLES = {"dam_break": "2D dam break, Martin & Moyce n^2 = 2",
+               "hydrostatic": "2D hydrostatic tank, t = 6 s"}
+INTEG_COLOURS = {"euler": "tab:blue", "modified-euler": "tab:orange", "midpoint": "tab:green",
+                 "rk4": "tab:red", "leapfrog": "tab:purple", "energy-bounded": "tab:brown"}
+SCHEME_MARKERS = {"graphics": "o", "wcsph": "s"}
+
+COLUMNS = ["case", "scheme", "integrator", "adaptive", "step", "cfl", "resolution", "spacing",
+           "dt", "dt_mean", "particles", "wall_particles", "steps", "threads", "wall_s",
+           "cpu_s", "sim_s", "wall_per_sim_s", "front_rms", "height_rms", "interior_rms",
+           "bottom_error", "interior_slope", "kinetic_ratio", "outcome", "message"]
+
+
+def scene_step(case, scheme):
+    """(dt, spacing) the scene's step refers to (dam break: dam_break_front.py's scaling)."""
+    if case == "dam_break":
+        return va.dam.SCENE_DT, va.dam.SCENE_SPACING
+    with open(SCENES / SCENE_FILES[(case, scheme)]) as f:
+        y = yaml.safe_load(f)
+    return float(y["integrator"]["dt"]), float(y["fluid"]["spacing"])
+
+
+def parse_resolution(case, label):
+    """(N or None, spacing) of a resolution label: a/N for the dam break, a spacing else."""
+    if case == "dam_break":
+        if not label.startswith("a/"):
+            sys.exit("dam-break resolutions are a/N, not %r" % label)
+        n = float(label[2:])
+        return n, va.dam.A / n
+    return None, float(label)
+
+
+def parse_step(label):
+    if label.startswith("dt*"):
+        return ("fixed", float(label[3:]))
+    if label.startswith("cfl"):
+        return ("cfl", float(label[3:]))
+    sys.exit("time steps are dt*F or cflC, not %r" % label)
+
+
+def make_jobs(plan, args):
+    jobs = []
+    keep = lambda v, sel: not sel or v in sel  # noqa: E731
+    for case, scheme, resolutions, integrators, steps in plan:
+        if not (keep(case, args.cases) and keep(scheme, args.schemes)):
+            continue
+        dt0, sp0 = scene_step(case, scheme)
+        for res in resolutions:
+            if not keep(res, args.resolutions):
+                continue
+            n, spacing = parse_resolution(case, res)
+            base = dt0 * spacing / sp0
+            for integ in integrators:
+                if not keep(integ, args.integrators):
+                    continue
+                for st in steps:
+                    kind, val = parse_step(st)
+                    j = dict(case=case, scheme=scheme, integrator=integ, resolution=res,
+                             n=n, spacing=spacing, step=st,
+                             adaptive=kind == "cfl", cfl=val if kind == "cfl" else None,
+                             dt=base * val if kind == "fixed" else 2.0 * base)
+                    j["key"] = "%s_%s_%s_%s_%s" % (case, scheme, integ, res.replace("/", ""),
+                                                  st.replace("*", "x"))
+                    if any(o["key"] == j["key"] for o in jobs):
+                        continue
+                    j["estimate"] = estimate(j)
+                    j["index"] = len(jobs)
+                    jobs.append(j)
+    return jobs
+
+
+def estimate(j):
+    c = COST[(j["case"], j["scheme"])]
+    if not j["adaptive"]:
+        _dt0, _sp0 = scene_step(j["case"], j["scheme"])
+        steps = (_dt0 * j["spacing"] / _sp0) / j["dt"]
+    else:
+        steps = c["cfl_ref"] / j["cfl"] if c["cfl_ref"] else 1.0
+    return PROCESS_OVERHEAD + c["wall"] * (c["ref"] / j["spacing"]) ** c["exponent"] \
+        * STEP_COST.get(j["integrator"], 2.0) * steps
+
+
+def run_job(j, args, workdir):
+    sets = ["integrator.name=" + j["integrator"]]
+    if j["adaptive"]:
+        sets += ["integrator.adaptive=true", "integrator.cfl=%.17g" % j["cfl"],
+                 "integrator.dt=%.17g" % j["dt"]]
+    else:
+        sets += ["integrator.adaptive=false", "integrator.dt=%.17g" % j["dt"]]
+    scene = SCENES / SCENE_FILES[(j["case"], j["scheme"])]
+    d = Path(workdir) / j["key"]
+    if j["case"] == "dam_break":
+        res = va.dam_break(args.sph, j["n"], j["spacing"], d, sets + args.set, args.threads,
+                           scene, args.max_wall, args.refdata)
+    else:
+        if d.exists():
+            shutil.rmtree(d)
+        sets = ["fluid.spacing=%.17g" % j["spacing"], "output.interval=0"] + sets
+        res = va.hydrostatic(args.sph, j["spacing"], d, sets + args.set, args.threads, scene,
+                             args.max_wall)
+    if not args.keep:
+        shutil.rmtree(d, ignore_errors=True)
+    return res
+
+
+def row_of(j, r, threads):
+    def f(v, fmt="%.6g"):
+        return "" if v is None or (isinstance(v, float) and math.isnan(v)) else fmt % v
+    sim = r.get("sim_s")
+    steps = r.get("steps")
+    wall = r.get("wall_s")
+    return {
+        "case": j["case"], "scheme": j["scheme"], "integrator": j["integrator"],
+        "adaptive": int(j["adaptive"]), "step": j["step"], "cfl": f(j["cfl"], "%g"),
+        "resolution": j["resolution"], "spacing": f(j["spacing"]), "dt": f(j["dt"]),
+        "dt_mean": f(sim / steps) if sim and steps else "",
+        "particles": r.get("particles", ""), "wall_particles": r.get("wall_particles", ""),
+        "steps": steps if steps is not None else "", "threads": threads,
+        "wall_s": f(wall, "%.3f"), "cpu_s": f(r.get("cpu_s"), "%.3f"), "sim_s": f(sim),
+        "wall_per_sim_s": f(wall / sim, "%.4g") if wall and sim else "",
+        "front_rms": f(r.get("front_rms"), "%.5f"), "height_rms": f(r.get("height_rms"), "%.5f"),
+        "interior_rms": f(r.get("interior_rms"), "%.5f"),
+        "bottom_error": f(r.get("bottom_error"), "%+.5f"),
+        "interior_slope": f(r.get("interior_slope"), "%.4f"),
+        "kinetic_ratio": f(r.get("kinetic_ratio"), "%.3g"),
+        "outcome": r["outcome"], "message": r.get("message", ""),
+    }
+
+
+def write_csv(path, rows):
+    tmp = Path(str(path) + ".tmp")
+    with open(tmp, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=COLUMNS)
+        w.writeheader()
+        for r in rows:
+            w.writerow(r)
+    os.replace(tmp, path)
+
+
+def fnum(s):
+    try:
+        return float(s)
+    except (TypeError, ValueError):
+        return float("nan")
+
+
+def points(rows, case, metric, absolute):
+    """(cost, error, row) of the ok runs of a case with a positive finite error."""
+    out = []
+    for r in rows:
+        if r["case"] != case or r["outcome"] != "ok":
+            continue
+        c, e = fnum(r["wall_per_sim_s"]), fnum(r[metric])
+        if absolute:
+            e = abs(e)
+        if math.isfinite(c) and math.isfinite(e) and c > 0 and e > 0:
+            out.append((c, e, r))
+    return out
+
+
+def pareto(pts):
+    """The points no other point beats in both cost and error, by increasing cost."""
+    front = []
+    for c, e, r in sorted(pts, key=lambda p: (p[0], p[1])):
+        if not front or e < front[-1][1]:
+            front.append((c, e, r))
+    return front
+
+
+def label_of(r, short=False):
+    s = "%s %s %s %s" % (r["scheme"], r["integrator"], r["resolution"], r["step"])
+    if short:
+        s = s.replace("graphics", "g").replace("wcsph", "w").replace("energy-bounded", "e-b") \
+             .replace("modified-euler", "mod-euler")
+    return s
+
+
+class PlainLogFormatter(mticker.LogFormatter):
+    """Log-axis labels as plain numbers (0.05, 20), minor ones only on short axes."""
+
+    def _num_to_string(self, x, vmin, vmax):
+        return "%g" % x
+
+
+def plot(rows, path, panels):
+    fig, axes = plt.subplots(1, len(panels), figsize=(6.2 * len(panels), 5.6), squeeze=False)
+    for ax, (case, metric, mlabel, absolute) in zip(axes[0], panels):
+        case_rows = [r for r in rows if r["case"] == case]
+        res_order = sorted({r["resolution"] for r in case_rows},
+                           key=lambda s: -parse_resolution(case, s)[1])
+        size = {res: 22 + 38 * i for i, res in enumerate(res_order)}
+        pts = points(rows, case, metric, absolute)
+        for c, e, r in pts:
+            col = INTEG_COLOURS.get(r["integrator"], "k")
+            ax.scatter([c], [e], s=size[r["resolution"]], marker=SCHEME_MARKERS[r["scheme"]],
+                       facecolors="none" if str(r["adaptive"]) == "1" else col, edgecolors=col,
+                       linewidths=1.2, zorder=3)
+        front = pareto(pts)
+        if front:
+            ax.plot([p[0] for p in front], [p[1] for p in front], "k--", lw=0.9, zorder=2,
+                    drawstyle="steps-post")
+            ax.scatter([p[0] for p in front], [p[1] for p in front], s=160, marker="o",
+                       facecolors="none", edgecolors="k", linewidths=0.8, zorder=4)
+            for i, (c, e, r) in enumerate(front):
+                ax.annotate(label_of(r, True), (c, e), xytext=(6, 5 if i % 2 == 0 else -11),
+                            textcoords="offset points", fontsize=6.5, zorder=5)
+        # runs without a valid error: at their cost along the top edge
+        bad = [r for r in case_rows if r["outcome"] != "ok" and fnum(r["wall_per_sim_s"]) > 0]
+        trans = mtransforms.blended_transform_factory(ax.transData, ax.transAxes)
+        for r in bad:
+            ax.scatter([fnum(r["wall_per_sim_s"])], [0.97], transform=trans, marker="x",
+                       s=30, color="0.45", zorder=3)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        if not pts:
+            ax.set_ylim(1e-3, 1.0)
+            ax.text(0.5, 0.5, "no ok run", transform=ax.transAxes, ha="center", color="0.4")
+        if not pts and not bad:
+            ax.set_xlim(0.1, 100.0)
+        for axis in (ax.xaxis, ax.yaxis):
+            axis.set_major_formatter(PlainLogFormatter(labelOnlyBase=False))
+            axis.set_minor_formatter(PlainLogFormatter(labelOnlyBase=False,
+                                                       minor_thresholds=(1.2, 0.5)))
+        ax.grid(True, which="both", lw=0.3, alpha=0.5)
+        ax.set_xlabel("wall seconds per simulated second (%s thread%s)"
+                      % (case_rows[0]["threads"] if case_rows else "?",
+                         "" if case_rows and str(case_rows[0]["threads"]) == "1" else "s"))
+        ax.set_ylabel(mlabel)
+        nfail = len([r for r in case_rows if r["outcome"] != "ok"])
+        ax.set_title("%s\n%d runs, %d on the Pareto front, %d failed/timeout/unsettled (x, top)"
+                     % (CASE_TITLES[case], len(case_rows), len(front), nfail), fontsize=9)
+        sizes = [Line2D([], [], marker="o", ls="", color="0.4", markersize=math.sqrt(size[k]),
+                        label=k) for k in res_order]
+        ax.legend(handles=sizes, title="resolution", fontsize=7, title_fontsize=7,
+                  loc="upper right")
+    handles = [Line2D([], [], marker="o", ls="", color=c, label=k)
+               for k, c in INTEG_COLOURS.items()]
+    handles += [Line2D([], [], marker=m, ls="", color="0.3", label="scheme " + k)
+                for k, m in SCHEME_MARKERS.items()]
+    handles += [Line2D([], [], marker="o", ls="", color="0.3", label="fixed dt"),
+                Line2D([], [], marker="o", ls="", color="0.3", markerfacecolor="none",
+                       label="adaptive (CFL)"),
+                Line2D([], [], marker="o", ls="--", color="k", markerfacecolor="none",
+                       markersize=10, label="Pareto front"),
+                Line2D([], [], marker="x", ls="", color="0.45", label="no valid result")]
+    fig.legend(handles=handles, loc="lower center", ncol=6, fontsize=8, frameon=False)
+    fig.suptitle("accuracy against cost: error of each run against its wall time per "
+                 "simulated second (log-log)", fontsize=10)
+    fig.tight_layout(rect=(0, 0.08, 1, 0.96))
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def summary(rows, panels):
+    """The closing text: Pareto tables, then one recommendation per budget."""
+    lines = []
+    recs = []
+    for case, metric, mlabel, absolute in panels:
+        pts = points(rows, case, metric, absolute)
+        case_rows = [r for r in rows if r["case"] == case]
+        if not case_rows:
+            continue
+        nbad = len([r for r in case_rows if r["outcome"] != "ok"])
+        front = pareto(pts)
+        lines.append("")
+        lines.append("Pareto front: %s, %s (%d ok runs of %d; %d not ok)"
+                     % (case, mlabel, len(pts), len(case_rows), nbad))
+        hdr = "%-9s %-15s %-6s %-7s %9s %7s %8s %11s %11s" % (
+            "scheme", "integrator", "res", "step", "particles", "steps", "wall_s",
+            "wall/sim_s", metric)
+        lines.append(hdr)
+        for c, e, r in front:
+            lines.append("%-9s %-15s %-6s %-7s %9s %7s %8.1f %11.3g %11.4g" % (
+                r["scheme"], r["integrator"], r["resolution"], r["step"], r["particles"],
+                r["steps"], fnum(r["wall_s"]), c, e))
+        if not front:
+            lines.append("(no ok run)")
+            recs.append("%s, %s: no ok run" % (case, mlabel))
+            continue
+        recs.append("%s, %s:" % (case, mlabel))
+        lo = math.floor(math.log10(front[0][0])) + 1
+        hi = math.ceil(math.log10(front[-1][0]))
+        for k in range(lo, hi + 1):
+            b = 10.0 ** k
+            under = [p for p in front if p[0] <= b]
+            if not under:
+                recs.append("  under %g s per simulated second: no run" % b)
+                continue
+            best = under[-1][1]
+            # the cheapest run within REC_TOLERANCE of the lowest error under the budget
+            c, e, r = next(p for p in under if p[1] <= best * (1.0 + REC_TOLERANCE))
+            recs.append("  under %g s per simulated second: %s (%s %.4g, %.3g s per simulated "
+                        "second)" % (b, label_of(r), metric, e, c))
+    busy = busy_note(rows)
+    if busy:
+        lines += ["", busy]
+    lines.append("")
+    lines.append("Recommendations (per budget: the cheapest ok run whose error is within "
+                 "%g %% of the lowest error within that budget):" % (100 * REC_TOLERANCE))
+    lines += recs
+    return lines
+
+
+def busy_note(rows):
+    """A warning when the runs waited for the CPU: at one thread a run's CPU time should be
+    about its wall time on an otherwise idle machine."""
+    q = sorted(fnum(r["wall_s"]) / fnum(r["cpu_s"]) for r in rows
+               if str(r["threads"]) == "1" and fnum(r.get("cpu_s")) > 0.2)
+    if not q:
+        return ""
+    med = q[len(q) // 2]
+    if med < 1.15:
+        return ""
+    return ("note: the median run took %.2f x its CPU time in wall time (1 thread each): other "
+            "processes shared the cores, so the costs are inflated and noisy (cpu_s in the CSV "
+            "is each run's own CPU time)" % med)
+
+
+def fmt_minutes(s):
+    return "%.1f min" % (s / 60.0) if s >= 60 else "%.0f s" % s
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--sph", default=str(REPO / "build" / "drivers" / "sph"))
+    ap.add_argument("--out", default=str(REPO / "bench" / "results"))
+    ap.add_argument("--quick", action="store_true",
+                    help="a smoke test: 2 integrators, the coarsest resolution, 8 runs")
+    ap.add_argument("--threads", type=int, default=1, help="OMP_NUM_THREADS of every run")
+    ap.add_argument("--jobs", type=int, default=1, help="runs at once (default 1; more "
+                    "than one changes the measured costs on a small machine)")
+    ap.add_argument("--max-wall", type=float, default=900.0,
+                    help="seconds after which a run is stopped and recorded as timeout")
+    ap.add_argument("--cases", default="", help="comma-separated subset of dam_break,hydrostatic")
+    ap.add_argument("--schemes", default="", help="comma-separated subset of graphics,wcsph")
+    ap.add_argument("--integrators", default="", help="comma-separated subset of integrators")
+    ap.add_argument("--resolutions", default="",
+                    help="comma-separated subset of the resolutions (a/20, 0.05, ...)")
+    ap.add_argument("--set", action="append", default=[],
+                    help="extra override for every run (after the harness's own)")
+    ap.add_argument("--refdata", default=None, help="directory of the reference CSVs")
+    ap.add_argument("--keep", action="store_true",
+                    help="keep every run's outputs under OUT/accuracy_vs_speed_runs/")
+    ap.add_argument("--dry-run", action="store_true",
+                    help="print the runs and the time estimate, run nothing")
+    ap.add_argument("--replot", action="store_true",
+                    help="run nothing: redraw the chart and the tables from OUT's CSV")
+    args = ap.parse_args()
+    args.cases = [s for s in args.cases.split(",") if s]
+    args.schemes = [s for s in args.schemes.split(",") if s]
+    args.integrators = [s for s in args.integrators.split(",") if s]
+    args.resolutions = [s for s in args.resolutions.split(",") if s]
+
+    if args.replot:
+        out = Path(args.out)
+        with open(out / "accuracy_vs_speed.csv", newline="") as fh:
+            all_rows = list(csv.DictReader(fh))
+        finish(all_rows, out, None)
+        return
+
+    jobs = make_jobs(QUICK_PLAN if args.quick else DEFAULT_PLAN, args)
+    if not jobs:
+        sys.exit("no run selected")
+    total_est = sum(j["estimate"] for j in jobs)
+    cases = sorted({j["case"] for j in jobs})
+    print("%d runs (%s) at %d thread%s, %d at a time; estimated %s (reference timings; "
+          "refined as runs finish)"
+          % (len(jobs), ", ".join("%s %d" % (c, sum(j["case"] == c for j in jobs))
+                                   for c in cases),
+             args.threads, "" if args.threads == 1 else "s", args.jobs,
+             fmt_minutes(total_est / args.jobs)), flush=True)
+    if args.dry_run:
+        for j in jobs:
+            print("  %-11s %-8s %-15s %-6s %-7s dt %.3g  est %6.1f s"
+                  % (j["case"], j["scheme"], j["integrator"], j["resolution"], j["step"],
+                     j["dt"], j["estimate"]))
+        return
+    if not (os.path.isfile(args.sph) and os.access(args.sph, os.X_OK)):
+        sys.exit("sph program not found: %s (--sph PATH)" % args.sph)
+    va.dam_refs(args.refdata)  # fail now, not after the first run, if refdata is missing
+
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    if args.keep:
+        workdir = out / "accuracy_vs_speed_runs"
+        workdir.mkdir(exist_ok=True)
+    else:
+        workdir = Path(tempfile.mkdtemp(prefix="accuracy_vs_speed_"))
+    csv_path = out / "accuracy_vs_speed.csv"
+
+    order = sorted(jobs, key=lambda j: -j["estimate"]) if args.jobs > 1 else jobs
+    rows = {}
+    lock = threading.Lock()
+    t_start = time.monotonic()
+    done_est = [0.0, 0.0]  # estimated, measured seconds of the finished ok runs
+    pending_est = [total_est]
+
+    def report(j, r):
+        with lock:
+            rows[j["index"]] = row_of(j, r, args.threads)
+            write_csv(csv_path, [rows[k] for k in sorted(rows)])
+            pending_est[0] -= j["estimate"]
+            if r["outcome"] == "ok":
+                done_est[0] += j["estimate"]
+                done_est[1] += r["wall_s"]
+            ratio = done_est[1] / done_est[0] if done_est[0] > 0 else 1.0
+            left = max(0.0, ratio * pending_est[0] / args.jobs)
+            row = rows[j["index"]]
+            if r["outcome"] == "ok":
+                if j["case"] == "dam_break":
+                    fig = "front RMS %s" % row["front_rms"]
+                else:
+                    fig = "interior RMS %s, bottom %s" % (row["interior_rms"],
+                                                          row["bottom_error"])
+                what = "ok, %s s (est %.0f), %s s/sim s, %s" % (
+                    row["wall_s"], j["estimate"], row["wall_per_sim_s"], fig)
+            else:
+                what = "%s after %s s: %s" % (r["outcome"], row["wall_s"], row["message"][:160])
+            print("[%*d/%d] %s %s %s %s %s: %s | %s elapsed, about %s left"
+                  % (len(str(len(jobs))), len(rows), len(jobs), j["case"], j["scheme"],
+                     j["integrator"], j["resolution"], j["step"], what,
+                     fmt_minutes(time.monotonic() - t_start), fmt_minutes(left)), flush=True)
+
+    def work(j):
+        try:
+            return run_job(j, args, workdir)
+        except Exception as e:  # the harness keeps going; the row says what happened
+            return dict(outcome="error", message="harness: %s: %s" % (type(e).__name__, e))
+
+    try:
+        if args.jobs <= 1:
+            for j in order:
+                report(j, work(j))
+        else:
+            with ThreadPoolExecutor(max_workers=args.jobs) as ex:
+                futs = {ex.submit(work, j): j for j in order}
+                for fu in as_completed(futs):
+                    report(futs[fu], fu.result())
+    finally:
+        if not args.keep:
+            shutil.rmtree(workdir, ignore_errors=True)
+
+    finish([rows[k] for k in sorted(rows)], out, time.monotonic() - t_start)
+
+
+def finish(all_rows, out, elapsed):
+    """The chart, the closing tables (printed last) and their text file."""
+    cases = {r["case"] for r in all_rows}
+    panels = [p for p in PANELS if p[0] in cases]
+    png = out / "accuracy_vs_speed.png"
+    plot(all_rows, png, panels)
+    text = summary(all_rows, panels)
+    with open(out / "accuracy_vs_speed.txt", "w") as fh:
+        fh.write("\n".join(text).lstrip("\n") + "\n")
+    print("\nwrote %s, %s, %s%s"
+          % (out / "accuracy_vs_speed.csv", png, out / "accuracy_vs_speed.txt",
+             " (%s in all)" % fmt_minutes(elapsed) if elapsed is not None else ""))
+    print("\n".join(text))
+
+
+if __name__ == "__main__":
+    main()
