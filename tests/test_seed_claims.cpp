@@ -119,8 +119,8 @@ TEST(SeedClaims, DtStressEnergyBoundedStaysWithinItsBound)
 // The reference scene with the weakly-compressible scheme (rho_0 = the block's lattice
 // density 1250 kg/m^2, c_0 = 15 m/s, Adami walls, dt = 5e-4 for the acoustic limit): the
 // fluid now has a rest state, the pressure no longer drives it apart, and the seed's
-// reference claim holds: alpha stays near 1 (measured mean 0.96) and the two integrators
-// end the run with nearly the same mechanical energy (measured 0.180 and 0.184 of the start;
+// reference claim holds: alpha stays near 1 (measured mean 0.97) and the two integrators
+// end the run with nearly the same mechanical energy (measured 0.185 and 0.184 of the start;
 // mid-run, while the block splashes, they differ by up to 23 % of the start).
 const char *kWcsphReference =
     " --set scheme.name=wcsph --set fluid.rest_density=1250 --set kernel.h_factor=1.3"
