@@ -607,6 +607,15 @@ static sph_status sim_prepare(sph_sim *sim)
     return SPH_OK;
 }
 
+/* Every rank's verdict on the neighbour passes just run (one could lack scratch memory). */
+static sph_status agree_passes(sph_sim *sim)
+{
+    return comm_agree(sim->pass_failed ? err_set(&sim->err, SPH_ERR_RUNTIME,
+                                                 "out of memory for neighbour lists")
+                                       : SPH_OK,
+                      &sim->err);
+}
+
 /* Density and pressure of the owned particles, and their halo copies refreshed. */
 static sph_status sim_density_pass(sph_sim *sim)
 {
@@ -622,10 +631,7 @@ static sph_status sim_density_pass(sph_sim *sim)
     physics_eos(sim);
     double t2 = sim_now();
     sim->timer[SIM_T_DENSITY] += t2 - t1;
-    st = comm_agree(sim->pass_failed ? err_set(&sim->err, SPH_ERR_RUNTIME,
-                                               "out of memory for neighbour lists")
-                                     : SPH_OK,
-                    &sim->err);
+    st = agree_passes(sim);
     if (st != SPH_OK)
         return st;
     const int refresh[2] = {sim->f_rho, sim->f_p};
@@ -638,10 +644,7 @@ static sph_status sim_density_pass(sph_sim *sim)
         physics_wall_pressure(sim);
         double t4 = sim_now();
         sim->timer[SIM_T_DENSITY] += t4 - t3;
-        st = comm_agree(sim->pass_failed ? err_set(&sim->err, SPH_ERR_RUNTIME,
-                                                   "out of memory for neighbour lists")
-                                         : SPH_OK,
-                        &sim->err);
+        st = agree_passes(sim);
         if (st == SPH_OK)
             st = decomp_halo_refresh(sim, refresh, 2);
         sim->timer[SIM_T_COMM] += sim_now() - t4;
@@ -664,10 +667,7 @@ sph_status sim_rates(sph_sim *sim)
         physics_volumes(sim);
         physics_forces(sim);
         sim->timer[SIM_T_FORCES] += sim_now() - t0;
-        st = comm_agree(sim->pass_failed ? err_set(&sim->err, SPH_ERR_RUNTIME,
-                                                   "out of memory for neighbour lists")
-                                         : SPH_OK,
-                        &sim->err);
+        st = agree_passes(sim);
         if (st == SPH_OK && sim->pass.kick) {
             double t1 = sim_now();
             const int refresh[1] = {sim->f_acc};
@@ -677,10 +677,7 @@ sph_status sim_rates(sph_sim *sim)
             if (st == SPH_OK) {
                 physics_continuity_kick(sim);
                 sim->timer[SIM_T_FORCES] += sim_now() - t2;
-                st = comm_agree(sim->pass_failed ? err_set(&sim->err, SPH_ERR_RUNTIME,
-                                                           "out of memory for neighbour lists")
-                                                 : SPH_OK,
-                                &sim->err);
+                st = agree_passes(sim);
             }
         }
     }
