@@ -3,7 +3,8 @@
 
 Runs drivers/scenes/spheric_test2.yaml (weakly-compressible SPH with wall particles) through
 the `sph` program, reads its snapshots and compares with the measurements of Kleefsman et
-al. (2005) in refdata/spheric_test2_marin_exp.csv up to t = 2 s.
+al. (2005) in bench/validation/refdata/spheric_test2_marin_exp.csv (or --refdata DIR) up to
+t = 2 s.
 
 Coordinates are those of refdata/README.md: x from the downstream wall on the box's side
 (the reservoir at x > 1.992), y across the tank, z up from the floor. The scene uses the same
@@ -80,7 +81,7 @@ import yaml  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 SCENE = REPO / "drivers" / "scenes" / "spheric_test2.yaml"
-REFDATA = [REPO.parent / "shared" / "refdata", REPO / "refdata"]
+REFDATA = [REPO / "bench" / "validation" / "refdata", REPO.parent / "shared" / "refdata"]
 REF_FILE = "spheric_test2_marin_exp.csv"
 
 # Geometry in the refdata frame (refdata/README.md).
@@ -473,7 +474,14 @@ def write_outputs(out, series, summary, run_info, ref):
                 label="SPH, top (RMS %.4f m)" % by[name]["rms"])
         ax.plot(series[:, 0], series[:, SERIES_COLS.index(name + "c")], "b--", lw=0.9,
                 label="SPH, connected to the floor (RMS %.4f m)" % by[name + "c"]["rms"])
-        ax.set_title("%s, x = %g m" % (name, xp))
+        # Spray over a probe can put the top far above the water: the axis ends at 1.4 times
+        # the largest measured or connected height, so single spikes run off it.
+        hc = series[:, SERIES_COLS.index(name + "c")]
+        ymax = 1.4 * max(float(np.max(ref[name][tsel])), float(np.max(hc)), 0.05)
+        ax.set_ylim(-0.02 * ymax, ymax)
+        off = series[:, col] > ymax
+        ax.set_title("%s, x = %g m%s" % (name, xp, " (top off the axis at %d snapshots)"
+                                         % off.sum() if off.any() else ""))
         ax.set_ylabel("water height (m)")
         ax.set_xlim(0, T_END)
         ax.legend(fontsize=8, loc="best")
@@ -746,7 +754,7 @@ def main():
                           t_extract))
     print("P1 sensor on the simulated box face x = %.4f m (refdata 0.8245)" % frame.face_x)
     print_metrics(summary, run_info)
-    if rc != 0 or run_info["t_end"] < T_END - 1e-9:
+    if rc != 0 or run_info["t_end"] < T_END - 1e-3:
         print("note: the run ended at t = %.4g s (exit status %d), before t = %g s: the "
               "figures cover [0, %.4g] s only" % (run_info["t_end"], rc, T_END,
                                                   run_info["t_end"]))

@@ -1,5 +1,5 @@
 # SPHERIC benchmark test 2: the MARIN 3D dam break with a box obstacle (Kleefsman et al.
-# 2005; /work/shared/refdata/README.md: geometry, probes, measured heights H1-H4 and
+# 2005; bench/validation/refdata/README.md: geometry, probes, measured heights H1-H4 and
 # pressures P1-P8). bench/validation/spheric2.py runs it and compares with the measurements.
 # Coordinates as in the refdata: x from the downstream wall on the box's side (the water
 # column at the other end, x from 1.992 to 3.22), y across the tank (centreline y = 0.5), z up.
@@ -24,10 +24,16 @@ walls:
 fluid:
   # 0.025 m: the column is 49 x 40 x 22 spacings = 1.225 x 1.0 x 0.55 m (1.228 less 0.2 %),
   # 22 particles deep. The finest spacing on which both the depth 0.55 and the width 1.0
-  # are whole (0.05 / k); the next, 0.0167, would take five times as long. The full run
-  # takes about a quarter of an hour on 2 idle cores (bench/validation/README.md).
+  # are whole (0.05 / k); the next, 0.0167, would take four to five times as long. The full
+  # run takes 14-18 minutes on 2 idle cores (bench/validation/README.md).
   spacing: 0.025
   rest_density: 1000
+  # p = max(0, Tait): the splash breaks into fragments whose continuity density falls
+  # (to 200-600 kg/m^3) as they spread; with Tait's tension, down to -B = -156 kPa, they
+  # pull together at 20-40 m/s until the run blows up (at t = 0.76 s at spacing 0.0322,
+  # 0.61 s with semi-implicit Euler). Water does not hold that tension; clamped, the runs at
+  # 0.05 and 0.0322 reach t = 2 s with the energy never above its start.
+  clamp_negative_pressure: true
   blocks:
     # The column on that lattice (bench/validation/spheric2.py builds it the same way for
     # any spacing): flush with the back wall x = 3.22, so the door is at 1.995 (1.992 in
@@ -74,11 +80,11 @@ physics:
   # Under wcsph this turns on the artificial viscosity (fluid.viscosity is not used).
   viscosity: true
 integrator:
-  # Leap-frog (4.18-4.20): with semi-implicit Euler the total energy of this scene grows
-  # from the impact on the box on (by 9 % at t = 0.6 s at spacing 0.0322) until the run
-  # blows up; leap-frog's only loses energy. The step is chosen each step by the CFL rule
+  # Leap-frog (4.18-4.20), second order. Without the pressure clamp, semi-implicit Euler's
+  # total energy grows from the impact on the box on (by 9 % at t = 0.6 s at spacing 0.0322)
+  # and leap-frog's does not, though it too blows up later. The step is chosen by the rule
   # dt = cfl min(h / (c0 + |v|max), sqrt(h / |a|max)): with cfl 0.2 the acoustic number
-  # c0 dt / h stays below 0.2 (dt <= 2.0e-4 s here, about 12 000 steps).
+  # c0 dt / h stays below 0.2 (dt <= 2.0e-4 s here, about 12 000 steps to t = 2 s).
   name: leapfrog
   adaptive: true
   cfl: 0.2
