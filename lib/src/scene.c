@@ -398,7 +398,7 @@ static const key_def top_keys[] = {
      AT(scene, check_density_max)},
     {.path = "checks.domain", .type = KT_BOOL, .def = "true",
      .doc = "stop when a particle is more than one kernel support outside a walled domain "
-            "face, or more than the domain's extent beyond the open top (non-finite "
+            "face, or more than 10 times the domain's extent beyond the open top (non-finite "
             "positions and velocities always stop the run)",
      AT(scene, check_domain)},
 

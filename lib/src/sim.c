@@ -955,9 +955,9 @@ static sph_status check_state(sph_sim *sim)
             finite &= isfinite(xi) && isfinite(vi);
             int open_hi = sc->box_open_top && sim->zhat[k] > 0.5;
             int open_lo = sc->box_open_top && sim->zhat[k] < -0.5;
-            /* An open face lets splashes out, but not without end: a particle the domain's
-             * own extent beyond it has left for good (a blow-up upward). */
-            const double ext = sc->domain.hi[k] - sc->domain.lo[k];
+            /* An open face lets splashes out, but not without end: a particle ten times the
+             * domain's extent beyond it has left for good (a blow-up upward). */
+            const double ext = 10.0 * (sc->domain.hi[k] - sc->domain.lo[k]);
             const double slo = open_lo ? ext : slack, shi = open_hi ? ext : slack;
             if (xi < sc->domain.lo[k] - slo || xi > sc->domain.hi[k] + shi)
                 outside = 1;
