@@ -81,7 +81,6 @@ import yaml  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 SCENE = REPO / "drivers" / "scenes" / "spheric_test2.yaml"
-REFDATA = [REPO / "bench" / "validation" / "refdata", REPO.parent / "shared" / "refdata"]
 REF_FILE = "spheric_test2_marin_exp.csv"
 
 # Geometry in the refdata frame (refdata/README.md).
@@ -106,12 +105,10 @@ H4_DROP = 0.5         # m
 # Reading
 
 def find_ref(user_dir):
-    dirs = ([Path(user_dir)] if user_dir else []) + REFDATA
-    for d in dirs:
-        p = d / REF_FILE
-        if p.exists():
-            return p
-    sys.exit("reference file %s not found in %s" % (REF_FILE, ", ".join(map(str, dirs))))
+    """The measured series, looked up as the dam-break script looks up its tables."""
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    import dam_break_front  # noqa: E402  (the same reference-data search path)
+    return dam_break_front.find_ref(REF_FILE, user_dir)
 
 
 def read_ref(path):
