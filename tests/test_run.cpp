@@ -217,6 +217,15 @@ TEST(FailureDetection, LeavesDomain)
                    "domain", "block_in_box");
 }
 
+TEST(FailureDetection, LeavesThroughTheOpenTop)
+{
+    // An open top lets splashes out, but a particle ten domain heights above it has left.
+    expect_failure(scene_path("block_in_box.yaml") +
+                       " --set walls.open_top=true --set fluid.blocks.0.velocity=[0,2000]"
+                       " --set integrator.name=euler --set integrator.dt=0.01",
+                   "domain", "block_in_box");
+}
+
 TEST(FailureDetection, NonFinite)
 {
     // An absurd stiffness overflows the kinetic energy in the first step, with no walls and
