@@ -27,8 +27,27 @@ for tool in "$pvpython" "$xvfb" "$python3"; do
     [ -x "$tool" ] || fail "$tool is not executable"
 done
 
+# Each mode starts its search for a free X display at its own number, so that a step does
+# not race the teardown of the previous step's server on the same display; a connection
+# refused all the same (Xvfb not ready) is retried once on the next numbers.
+case "$mode" in
+run) display=110 ;; render) display=120 ;; surface) display=130 ;; *) display=140 ;;
+esac
 pv() {
-    "$xvfb" -a -s "-screen 0 1280x1024x24" "$pvpython" "$@"
+    for attempt in 1 2; do
+        log=$(mktemp)
+        "$xvfb" -a -n "$display" -s "-screen 0 1280x1024x24" "$pvpython" "$@" > "$log" 2>&1
+        rc=$?
+        cat "$log"
+        if [ $rc -ne 0 ] && grep -q "bad X server connection" "$log" && [ $attempt -eq 1 ]; then
+            echo "X server not reachable; retrying on another display" >&2
+            display=$((display + 5))
+            rm -f "$log"
+            continue
+        fi
+        rm -f "$log"
+        return $rc
+    done
 }
 
 # The image exists, has the expected size, and is not one flat colour: at least 2% of its
