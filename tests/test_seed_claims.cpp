@@ -76,6 +76,16 @@ double max_bound_excess(const std::map<std::string, std::vector<double>> &e)
     return worst;
 }
 
+// Mean over the steps (the start row excluded) of the logged mean alpha.
+double mean_alpha(const std::map<std::string, std::vector<double>> &e)
+{
+    const std::vector<double> &am = e.at("alpha_mean");
+    double mean = 0.0;
+    for (size_t i = 1; i < am.size(); i++)
+        mean += am[i];
+    return mean / (double)(am.size() - 1);
+}
+
 TEST(SeedClaims, MassStressEulerGainsMuchEnergy)
 {
     auto e = run_scene("block_in_box_mass_stress.yaml", "euler");
@@ -101,12 +111,7 @@ TEST(SeedClaims, MassStressEnergyBoundedStaysWithinItsBound)
     EXPECT_LE(peak, (k[0] + p[0]) * (1.0 + 1e-9));
     EXPECT_LT(k.back() + p.back(), k[0] + p[0]);
     // The bound is what holds it: alpha really is constrained (measured mean about 0.19).
-    const std::vector<double> &am = e["alpha_mean"];
-    double mean = 0.0;
-    for (size_t i = 1; i < am.size(); i++)
-        mean += am[i];
-    mean /= (double)(am.size() - 1);
-    EXPECT_LT(mean, 0.5);
+    EXPECT_LT(mean_alpha(e), 0.5);
 }
 
 TEST(SeedClaims, DtStressEnergyBoundedStaysWithinItsBound)
@@ -133,12 +138,7 @@ TEST(SeedClaims, ReferenceAlphaStaysNearOneWithTheWeaklyCompressibleScheme)
     auto eu = run_scene("block_in_box.yaml", "euler", kWcsphReference);
     ASSERT_EQ(eb["step"].size(), 8001u);
     ASSERT_EQ(eu["step"].size(), 8001u);
-    const std::vector<double> &am = eb["alpha_mean"];
-    double mean = 0.0;
-    for (size_t i = 1; i < am.size(); i++)
-        mean += am[i];
-    mean /= (double)(am.size() - 1);
-    EXPECT_GT(mean, 0.9);
+    EXPECT_GT(mean_alpha(eb), 0.9);
     EXPECT_LE(max_bound_excess(eb), 1e-9);
     const double start = eb["kinetic"][0] + eb["potential"][0];
     const double end_b = eb["kinetic"].back() + eb["potential"].back();

@@ -128,7 +128,7 @@ void check_loops_against_brute_force(int dim)
     const double *drho = a.field<double>(sim->f_drho);
     const uint8_t *wall = a.field<uint8_t>(sim->f_wall);
     const kernel_t k = sim->kp;
-    const double c0 = sim->c0, h = k.h, dhc = sim->sc.delta * h * c0;
+    const double c0 = sim->sc.sound_speed, h = k.h, dhc = sim->sc.delta * h * c0;
     const double hyd = sim->sc.rest_density / (c0 * c0);
     size_t nwall = 0, checked = 0;
     for (size_t i = 0; i < n; i++) {

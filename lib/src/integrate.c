@@ -75,7 +75,7 @@ double integrate_cfl_dt(const sph_sim *sim)
     vmax2 = comm_max_d(vmax2); /* exact: every rank gets the one-rank value */
     amax2 = comm_max_d(amax2);
     /* Sound speed of p = k (rho - rho_0): c^2 = dp/drho = k; the wcsph scheme's c_0. */
-    const double h = sim->kd.h, c = sim->pass.wcsph ? sim->c0 : sqrt(sim->sc.stiffness);
+    const double h = sim->kd.h, c = sim->pass.wcsph ? sim->sc.sound_speed : sqrt(sim->sc.stiffness);
     double dt = sim->sc.dt;
     double dtv = sim->sc.cfl * h / (c + sqrt(vmax2));
     if (dtv < dt)

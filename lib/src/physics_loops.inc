@@ -381,12 +381,13 @@ static void PHYS_FN(forces_wcsph)(sph_sim *sim)
     const int use_e = sim->pass.internal_energy, use_surf = sim->pass.surface;
     const int cont = sim->pass.continuity && drho;
     const int dyn_walls = cont && !sim->pass.adami;
-    const double dhc = cont ? sim->sc.delta * k.h * sim->c0 : 0.0;
-    const double hyd = sim->sc.rest_density / (sim->c0 * sim->c0); /* d rho / d p at rest */
+    const double c0 = sim->sc.sound_speed;
+    const double dhc = cont ? sim->sc.delta * k.h * c0 : 0.0;
+    const double hyd = sim->sc.rest_density / (c0 * c0); /* d rho / d p at rest */
     double fe[DIM];
     for (int q = 0; q < DIM; q++)
         fe[q] = sim->fext[q];
-    const double ach = sim->sc.av_alpha * sim->c0 * k.h, h2 = k.h * k.h;
+    const double ach = sim->sc.av_alpha * c0 * k.h, h2 = k.h * k.h;
     const double thr = sim->sc.surface_threshold;
     /* Wendland C2, the default, has dW/dr / r = (cg / h) (1 - q/2)^3: no division per pair. */
     const int wend = k.kind == KERNEL_WENDLAND;

@@ -1154,7 +1154,6 @@ sph_status sph_sim_init(sph_sim *sim, const sph_run_options *options, const char
                       sc->integrator == INTEG_BOUNDED);
     sim->pass.viscosity = sc->use_viscosity &&
                           (sim->pass.wcsph ? sc->av_alpha > 0.0 : sc->viscosity > 0.0);
-    sim->c0 = sc->sound_speed;
     sim->tait_b = sc->sound_speed * sc->sound_speed * sc->rest_density / sc->eos_gamma;
     sim->pass.xsph = sc->use_xsph && sc->xsph_eps > 0.0;
     sim->pass.internal_energy = sc->use_internal_energy;

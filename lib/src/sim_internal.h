@@ -73,7 +73,6 @@ struct sph_sim {
     int mask_valid;  /* f_nmask holds this rates call's density neighbours */
 
     /* wcsph constants */
-    double c0;        /* sound speed, m/s */
     double tait_b;    /* B = c0^2 rho0 / gamma, Pa */
     int wall_layers;  /* layers of wall particles outside the walled faces */
     size_t n_walls;   /* wall particles over all ranks */
