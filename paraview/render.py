@@ -67,6 +67,15 @@ def place_camera(view, data, dim):
     view.ResetCamera(False)
 
 
+def save_view(view, path, size):
+    """Writes the view to a PNG at path (its directory made); fails if nothing was written."""
+    from paraview import simple
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    simple.SaveScreenshot(path, view, ImageResolution=size)
+    if not os.path.isfile(path):
+        raise check.CheckError("%s was not written" % path)
+
+
 def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("xdmf")
@@ -124,11 +133,7 @@ def main(argv):
     tdisp.Justification = "Left"
     tdisp.FontSize = 14
     place_camera(view, data, dim)
-    out_dir = os.path.dirname(os.path.abspath(args.out))
-    os.makedirs(out_dir, exist_ok=True)
-    simple.SaveScreenshot(args.out, view, ImageResolution=size)
-    if not os.path.isfile(args.out):
-        raise check.CheckError("%s was not written" % args.out)
+    save_view(view, args.out, size)
     print("wrote %s (step %d, t = %g s, %d particles, field %s)"
           % (args.out, step, time, data.GetNumberOfPoints(), args.field))
     simple.Delete(view)

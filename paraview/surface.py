@@ -221,10 +221,7 @@ def main(argv):
     tdisp.Justification = "Left"
     tdisp.FontSize = 13
     render.place_camera(view, surf, dim)
-    os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
-    simple.SaveScreenshot(args.out, view, ImageResolution=size)
-    if not os.path.isfile(args.out):
-        raise check.CheckError("%s was not written" % args.out)
+    render.save_view(view, args.out, size)
     print("wrote %s (step %d, t = %g s): %s contour at %g, %d cells; %s h = %g m (%s); "
           "interpolated range %g .. %g"
           % (args.out, step, time, array, level, surf.GetNumberOfCells(), kname, h, hsrc,
