@@ -36,7 +36,7 @@
 #include <omp.h>
 #endif
 
-#include "comm.h"
+#include "base/comm.h"
 #include "sim_internal.h"
 #include "sph/sph.h"
 

@@ -1,18 +1,6 @@
-set(SPH_SOURCES
-  src/common.c
-  src/fields.c
-  src/kernels.c
-  src/scene.c
-  src/cells.c
-  src/physics.c
-  src/integrate.c
-  src/bounded.c
-  src/boundary.c
-  src/comm.c
-  src/decomp.c
-  src/io.c
-  src/sim.c
-  ${CMAKE_CURRENT_BINARY_DIR}/default_scene.c)
+# Every .c under src/ is part of the library (one module a file pair, in folders by job).
+file(GLOB_RECURSE SPH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c)
+list(APPEND SPH_SOURCES ${CMAKE_CURRENT_BINARY_DIR}/default_scene.c)
 
 set(SPH_DEFAULT_SCENE ${PROJECT_SOURCE_DIR}/drivers/scenes/dam_break_3d.yaml)
 add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/default_scene.c

@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "common.h"
+#include "base/common.h"
 
 int cells_setup(cells_grid *g, int dim, const double *lo, const double *hi, double support)
 {

@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "comm.h"
+#include "base/comm.h"
 
 /* ---------------------------------------------------------------- records of particles */
 

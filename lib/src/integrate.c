@@ -6,7 +6,7 @@
 #include <string.h>
 
 #include "bounded.h"
-#include "comm.h"
+#include "base/comm.h"
 
 static int register_stage_fields(sph_sim *sim)
 {

@@ -30,7 +30,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "comm.h"
+#include "base/comm.h"
 
 #define IO_PATH_MAX 1280
 

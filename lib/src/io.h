@@ -22,7 +22,7 @@
 
 #include <stdio.h>
 
-#include "common.h"
+#include "base/common.h"
 #include "fields.h"
 
 #ifdef __cplusplus

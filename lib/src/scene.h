@@ -10,7 +10,7 @@
 #ifndef SPH_SCENE_H
 #define SPH_SCENE_H
 
-#include "common.h"
+#include "base/common.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -22,7 +22,7 @@
 #include <gsl/gsl_rng.h>
 
 #include "boundary.h"
-#include "comm.h"
+#include "base/comm.h"
 #include "decomp.h"
 #include "integrate.h"
 #include "physics.h"

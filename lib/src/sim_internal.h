@@ -13,7 +13,7 @@
 
 #include "bounded.h"
 #include "cells.h"
-#include "common.h"
+#include "base/common.h"
 #include "fields.h"
 #include "io.h"
 #include "kernels.h"

@@ -1,5 +1,5 @@
 /* comm: see comm.h. */
-#include "comm.h"
+#include "base/comm.h"
 
 #include <stdlib.h>
 #include <string.h>

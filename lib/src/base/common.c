@@ -1,5 +1,5 @@
 /* common: see common.h. */
-#include "common.h"
+#include "base/common.h"
 
 #include <stdio.h>
 #include <stdlib.h>

@@ -1,0 +1,141 @@
+#!/usr/bin/env python3
+"""Golden state hashes: a regression guard that a change meant to alter no result alters none.
+
+Every shipped scene (drivers/scenes/*.yaml) runs a fixed number of steps; the state at the
+last step (every dataset under /particles and every numeric snapshot attribute) and the
+energy log (every column except the wall-clock seconds and the rank bookkeeping, which
+depend on the machine and the layout) are hashed with SHA-256. `check` compares against
+tests/golden/hashes.txt; the same list must hold serially, with 2 threads and under 3 MPI
+ranks, because the library's results do not depend on the thread or rank count.
+
+The hashes are of this build's floating-point results: a different compiler, flag or ISA may
+legitimately change them. Regenerate them only when a change is meant to alter results, and
+say why in the commit message:
+
+    /usr/bin/python3 tests/golden/golden.py regen --sph build/drivers/sph
+
+(run from the repository root on a Release build). Uses Debian's python3-h5py and numpy.
+"""
+import argparse
+import csv
+import hashlib
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+import h5py
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+STEPS = 20
+# Columns of the energy log that describe the machine or the layout, not the state.
+CSV_SKIP = {"wall_seconds", "ranks", "imbalance"}
+# Attributes that name the build rather than hold state.
+ATTR_SKIP = {"version", "scene_text"}
+
+
+def hash_snapshot(path, h):
+    with h5py.File(path, "r") as f:
+        for name in sorted(f.attrs):
+            if name in ATTR_SKIP:
+                continue
+            v = np.asarray(f.attrs[name])
+            if v.dtype.kind in "iuf":
+                h.update(name.encode())
+                h.update(np.ascontiguousarray(v.astype(v.dtype.newbyteorder("<"))).tobytes())
+            elif v.dtype.kind in "SOU":
+                h.update(name.encode())
+                h.update(str(f.attrs[name]).encode())
+        grp = f["particles"]
+        for name in sorted(grp):
+            d = np.asarray(grp[name][...])
+            h.update(name.encode())
+            h.update(str(d.shape).encode())
+            h.update(np.ascontiguousarray(d.astype(d.dtype.newbyteorder("<"))).tobytes())
+
+
+def hash_energy_log(path, h):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    keep = [i for i, c in enumerate(rows[0]) if c not in CSV_SKIP]
+    for r in rows:
+        h.update((",".join(r[i] for i in keep) + "\n").encode())
+
+
+def run_scene(sph, scene, out, threads, ranks):
+    env = dict(os.environ, OMP_NUM_THREADS=str(threads))
+    cmd = [sph, "run", scene, "--steps", str(STEPS), "--snapshot-every", str(STEPS),
+           "--out", out, "--quiet"]
+    if ranks > 1:
+        cmd = ["mpiexec", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none",
+               "-n", str(ranks)] + cmd
+    r = subprocess.run(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    if r.returncode != 0:
+        raise RuntimeError("%s exited %d:\n%s" % (" ".join(cmd), r.returncode, r.stdout))
+    name = os.path.splitext(os.path.basename(scene))[0]
+    snaps = sorted(p for p in os.listdir(out) if p.endswith(".h5"))
+    want = "%s_%06d.h5" % (name, STEPS)
+    if want not in snaps:
+        raise RuntimeError("%s: no snapshot %s in %s (found %s)" % (scene, want, out, snaps))
+    h = hashlib.sha256()
+    hash_snapshot(os.path.join(out, want), h)
+    hash_energy_log(os.path.join(out, name + "_energy.csv"), h)
+    return name, h.hexdigest()
+
+
+def scenes(args):
+    d = os.path.join(ROOT, "drivers", "scenes")
+    return sorted(os.path.join(d, p) for p in os.listdir(d) if p.endswith(".yaml"))
+
+
+def compute(args):
+    tmp = tempfile.mkdtemp(prefix="sph_golden_")
+    try:
+        got = {}
+        for sc in scenes(args):
+            out = os.path.join(tmp, os.path.basename(sc))
+            name, digest = run_scene(args.sph, sc, out, args.threads, args.ranks)
+            got[name] = digest
+            print("%-28s %s" % (name, digest), flush=True)
+        return got
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("mode", choices=["check", "regen"])
+    ap.add_argument("--sph", required=True, help="the sph program")
+    ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--ranks", type=int, default=1)
+    ap.add_argument("--list", default=os.path.join(HERE, "hashes.txt"))
+    args = ap.parse_args()
+    got = compute(args)
+    if args.mode == "regen":
+        with open(args.list, "w") as f:
+            f.write("# scene sha256 (tests/golden/golden.py; %d steps per scene)\n" % STEPS)
+            for k in sorted(got):
+                f.write("%s %s\n" % (k, got[k]))
+        print("wrote", args.list)
+        return 0
+    want = {}
+    with open(args.list) as f:
+        for line in f:
+            if line.strip() and not line.startswith("#"):
+                k, v = line.split()
+                want[k] = v
+    bad = []
+    for k in sorted(set(want) | set(got)):
+        if want.get(k) != got.get(k):
+            bad.append("%s: expected %s, got %s" % (k, want.get(k), got.get(k)))
+    for b in bad:
+        print("MISMATCH", b)
+    print("golden: %d of %d scenes match" % (len(want) - len([b for b in bad if b.split(":")[0] in want]), len(want)))
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
