@@ -37,7 +37,7 @@
 #endif
 
 #include "base/comm.h"
-#include "sim_internal.h"
+#include "state.h"
 #include "sph/sph.h"
 
 /* Row ranges cells_neighbour_ranges may write (its stencil depends on the cell size). */
@@ -340,14 +340,14 @@ typedef struct pair_counts {
  * continues bit-identically) so that the grid matches the current positions. */
 static int count_pairs(sph_sim *sim, pair_counts *pc)
 {
-    if (sim_density_only(sim) != SPH_OK) {
+    if (rates_density_only(sim) != SPH_OK) {
         fprintf(stderr, "bench_throughput: %s\n", sph_sim_error(sim));
         return 0;
     }
     const cells_grid *g = &sim->grid;
     const int dim = sim->sc.dim;
-    const double *x = fields_data(&sim->reg, sim->f_pos);
-    const double sd2 = sim->kd.support2, sf2 = sim->support * sim->support;
+    const double *x = fields_data(&sim->reg, sim->f.pos);
+    const double sd2 = sim->model.kd.support2, sf2 = sim->model.support * sim->model.support;
     unsigned long long nd = 0, nf = 0, nc = 0;
 #pragma omp parallel for schedule(dynamic, 32) reduction(+ : nd, nf, nc)
     for (size_t c = 0; c < g->ncells; c++) {
@@ -382,7 +382,7 @@ static uint64_t state_hash(const sph_sim *sim)
 {
     uint64_t h = 1469598103934665603ull;
     const size_t nd = sim->reg.n * (size_t)sim->sc.dim;
-    const int ids[2] = {sim->f_pos, sim->f_vel};
+    const int ids[2] = {sim->f.pos, sim->f.vel};
     for (int f = 0; f < 2; f++) {
         const unsigned char *p = fields_data(&sim->reg, ids[f]);
         for (size_t b = 0; b < nd * sizeof(double); b++) {
@@ -442,14 +442,14 @@ static int timed_run(const bench_opts *o, const bench_config *cfg, double spacin
     if (ok) {
         sph_sim_stage_times(sim, t0, NULL, SIM_T_COUNT);
         const double b0 = machine_busy_seconds(), c0 = own_cpu_seconds();
-        double w0 = sim_now();
+        double w0 = now_seconds();
         for (long s = 0; s < o->steps && ok; s++)
             if (sph_sim_step(sim) != SPH_OK) {
                 fprintf(stderr, "bench_throughput: step %ld (%d threads): %s\n",
                         o->warmup + s, threads, sph_sim_error(sim));
                 ok = 0;
             }
-        res->wall = sim_now() - w0;
+        res->wall = now_seconds() - w0;
         const double b1 = machine_busy_seconds(), c1 = own_cpu_seconds();
         sph_sim_stage_times(sim, t1, NULL, SIM_T_COUNT);
         const long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
@@ -575,10 +575,10 @@ int main(int argc, char **argv)
     printf("kernels  : density %s, pressure %s, viscosity %s; h %.6g m, support %.6g m, "
            "grid %dx%dx%d cells\n",
            scene_kernel_name(probe->sc.k_density), scene_kernel_name(probe->sc.k_pressure),
-           scene_kernel_name(probe->sc.k_viscosity), probe->kd.h, probe->support,
+           scene_kernel_name(probe->sc.k_viscosity), probe->model.kd.h, probe->model.support,
            probe->grid.n[0], probe->grid.n[1], probe->grid.n[2]);
     printf("physics  : viscosity %s (mu %g Pa s), stiffness %g, rest density %g, dt %g s%s\n",
-           probe->pass.viscosity ? "on" : "off", probe->sc.viscosity, probe->sc.stiffness,
+           probe->model.viscosity ? "on" : "off", probe->sc.viscosity, probe->sc.stiffness,
            probe->sc.rest_density, probe->sc.dt, probe->sc.adaptive ? " (adaptive)" : "");
     printf("run      : %ld timed steps after %ld warm-up, %d repeats, write_outputs 0, medians\n\n",
            o.steps, o.warmup, o.repeats);

@@ -12,7 +12,7 @@
 #include <omp.h>
 #endif
 
-#include "bounded.h"
+#include "integrators/bounded.h"
 
 namespace {
 

@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "decomp.h"
+#include "particles/decomp.h"
 
 namespace {
 

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "fields.h"
+#include "particles/fields.h"
 #include "io.h"
 #include "test_util.h"
 

@@ -8,9 +8,10 @@
 #include <set>
 #include <vector>
 
-#include "cells.h"
-#include "kernels.h"
-#include "sim_internal.h"
+#include "particles/cells.h"
+#include "physics/kernels.h"
+#include "state.h"
+#include "step/rates.h"
 
 namespace {
 
@@ -145,12 +146,12 @@ void check_density(const char *scene_text)
     ASSERT_EQ(sph_sim_init(sim, &o, nullptr), SPH_OK) << sph_sim_error(sim);
     for (int s = 0; s < 3; s++)
         ASSERT_EQ(sph_sim_step(sim), SPH_OK) << sph_sim_error(sim);
-    ASSERT_EQ(sim_density_only(sim), SPH_OK);
+    ASSERT_EQ(rates_density_only(sim), SPH_OK);
     const int dim = sph_sim_dimension(sim);
     const size_t n = sph_sim_particle_count(sim);
-    const double *x = (const double *)fields_data(&sim->reg, sim->f_pos);
-    const double *m = (const double *)fields_data(&sim->reg, sim->f_mass);
-    const double *rho = (const double *)fields_data(&sim->reg, sim->f_rho);
+    const double *x = (const double *)fields_data(&sim->reg, sim->f.pos);
+    const double *m = (const double *)fields_data(&sim->reg, sim->f.mass);
+    const double *rho = (const double *)fields_data(&sim->reg, sim->f.rho);
     double worst = 0;
     for (size_t i = 0; i < n; i++) {
         long double sum = 0;
@@ -158,7 +159,7 @@ void check_density(const char *scene_text)
             double r2 = 0;
             for (int k = 0; k < dim; k++)
                 r2 += (x[i * dim + k] - x[j * dim + k]) * (x[i * dim + k] - x[j * dim + k]);
-            sum += m[j] * kernel_w(&sim->kd, r2);
+            sum += m[j] * kernel_w(&sim->model.kd, r2);
         }
         worst = std::max(worst, std::fabs((double)(rho[i] - sum)) / (double)sum);
     }

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <string>
 
-#include "sim_internal.h"
+#include "state.h"
 
 namespace {
 
@@ -28,8 +28,8 @@ std::string cloud_scene(int dim, const char *integrator, int visc)
 void momentum(const sph_sim *sim, double *p, double *scale)
 {
     const int dim = sim->sc.dim;
-    const double *v = (const double *)fields_data(&sim->reg, sim->f_vel);
-    const double *m = (const double *)fields_data(&sim->reg, sim->f_mass);
+    const double *v = (const double *)fields_data(&sim->reg, sim->f.vel);
+    const double *m = (const double *)fields_data(&sim->reg, sim->f.mass);
     for (int k = 0; k < 3; k++)
         p[k] = 0;
     *scale = 0;
@@ -53,7 +53,7 @@ void check_momentum(int dim, const char *integ, int visc)
     double maxf = 0;
     for (int s = 0; s < 40; s++) {
         ASSERT_EQ(sph_sim_step(sim), SPH_OK) << sph_sim_error(sim);
-        const double *a = (const double *)fields_data(&sim->reg, sim->f_acc);
+        const double *a = (const double *)fields_data(&sim->reg, sim->f.acc);
         for (size_t i = 0; i < sim->reg.n * dim; i++)
             maxf = std::max(maxf, std::fabs(a[i]));
     }

@@ -10,9 +10,11 @@
 #include <string>
 #include <vector>
 
-#include "boundary.h"
-#include "integrate.h"
-#include "sim_internal.h"
+#include "step/boundary.h"
+#include "integrators/integrator.h"
+#include "integrators/cfl.h"
+#include "state.h"
+#include "step/energy.h"
 #include "test_util.h"
 
 using namespace sphtest;
@@ -132,36 +134,36 @@ void check_bound(const std::string &scene_file, int steps)
     double added = 0.0, alpha_min = 1.0;
     size_t checked = 0;
     for (int s = 0; s < steps; s++) {
-        ASSERT_EQ(integrate_step(sim), SPH_OK);
-        const double *v = (const double *)fields_data(&sim->reg, sim->f_vel);
-        const double *b = (const double *)fields_data(&sim->reg, sim->f_budget);
-        const double *al = (const double *)fields_data(&sim->reg, sim->f_alpha);
+        ASSERT_EQ(integrator_step(sim), SPH_OK);
+        const double *v = (const double *)fields_data(&sim->reg, sim->f.vel);
+        const double *b = (const double *)fields_data(&sim->reg, energy_bounded_budget_field(sim));
+        const double *al = (const double *)fields_data(&sim->reg, sim->f.alpha);
         ASSERT_EQ(sim->stats.infeasible, 0u) << "alpha = 0 is always feasible under gravity";
-        const double *x = (const double *)fields_data(&sim->reg, sim->f_pos);
-        const double *mass = (const double *)fields_data(&sim->reg, sim->f_mass);
+        const double *x = (const double *)fields_data(&sim->reg, sim->f.pos);
+        const double *mass = (const double *)fields_data(&sim->reg, sim->f.mass);
         for (size_t i = 0; i < sim->reg.n; i++) {
-            double e = sim_particle_energy(sim, i, v + i * dim);
+            double e = energy_particle(sim, i, v + i * dim);
             // Relative to the size of the particle's energy terms: E is a difference of a
             // kinetic and a potential term that can each be far larger than E near the floor.
             double vv = 0, hh = 0;
             for (int k = 0; k < dim; k++) {
                 vv += v[i * dim + k] * v[i * dim + k];
-                hh += (x[i * dim + k] - sim->sc.floor_point[k]) * sim->zhat[k];
+                hh += (x[i * dim + k] - sim->sc.floor_point[k]) * sim->model.zhat[k];
             }
-            double scale = std::fabs(b[i]) + 0.5 * mass[i] * vv + mass[i] * sim->g * std::fabs(hh);
+            double scale = std::fabs(b[i]) + 0.5 * mass[i] * vv + mass[i] * sim->model.g * std::fabs(hh);
             ASSERT_LE(e, b[i] + 1e-12 * scale) << "particle " << i << " step " << s << " scale " << scale;
             alpha_min = std::min(alpha_min, al[i]);
             checked++;
         }
         sim->stats.wall_loss = boundary_apply(sim);
         added += -sim->stats.wall_loss + sim->stats.forced_work;
-        sim->time += sim->dt;
-        sim->step++;
+        sim->clock.time += sim->clock.dt;
+        sim->clock.step++;
         // Logged energy, as the observe stage computes it.
-        const double *m = (const double *)fields_data(&sim->reg, sim->f_mass);
+        const double *m = (const double *)fields_data(&sim->reg, sim->f.mass);
         double emech = 0;
         for (size_t i = 0; i < sim->reg.n; i++)
-            emech += sim_particle_energy(sim, i, v + i * dim);
+            emech += energy_particle(sim, i, v + i * dim);
         (void)m;
         ASSERT_LE(emech, e_start + added + 1e-9 * std::fabs(e_start)) << "step " << s;
     }

@@ -10,8 +10,14 @@
 #include <string>
 #include <vector>
 
-#include "physics.h"
-#include "sim_internal.h"
+#include "physics/density.h"
+#include "schemes/scheme.h"
+#include "step/rates.h"
+#include "step/energy.h"
+#include "schemes/graphics_pairs.h"
+#include "schemes/wcsph_pairs.h"
+#include "physics/pairs.h"
+#include "state.h"
 #include "test_util.h"
 
 using namespace sphtest;
@@ -120,14 +126,14 @@ void check_loops_against_brute_force(int dim)
     ASSERT_EQ(a.start(s.str()), SPH_OK) << sph_sim_error(a.sim);
     ASSERT_EQ(sph_sim_step(a.sim), SPH_OK); // densities away from their start
     sph_sim *sim = a.sim;
-    ASSERT_EQ(sim_rates(sim), SPH_OK);
+    ASSERT_EQ(rates_compute(sim), SPH_OK);
     const size_t n = sim->reg.n;
-    const double *x = a.field<double>(sim->f_pos), *v = a.field<double>(sim->f_vel);
-    const double *m = a.field<double>(sim->f_mass), *rho = a.field<double>(sim->f_rho);
-    const double *p = a.field<double>(sim->f_p), *acc = a.field<double>(sim->f_acc);
-    const double *drho = a.field<double>(sim->f_drho);
-    const uint8_t *wall = a.field<uint8_t>(sim->f_wall);
-    const kernel_t k = sim->kp;
+    const double *x = a.field<double>(sim->f.pos), *v = a.field<double>(sim->f.vel);
+    const double *m = a.field<double>(sim->f.mass), *rho = a.field<double>(sim->f.rho);
+    const double *p = a.field<double>(sim->f.p), *acc = a.field<double>(sim->f.acc);
+    const double *drho = a.field<double>(sim->f.drho);
+    const uint8_t *wall = a.field<uint8_t>(sim->f.wall);
+    const kernel_t k = sim->model.kp;
     const double c0 = sim->sc.sound_speed, h = k.h, dhc = sim->sc.delta * h * c0;
     const double hyd = sim->sc.rest_density / (c0 * c0);
     size_t nwall = 0, checked = 0;
@@ -139,7 +145,7 @@ void check_loops_against_brute_force(int dim)
                 dx[c] = x[i * dim + c] - x[j * dim + c];
                 r2 += dx[c] * dx[c];
                 vdx += (v[i * dim + c] - v[j * dim + c]) * dx[c];
-                gdx -= sim->fext[c] * dx[c];
+                gdx -= sim->model.fext[c] * dx[c];
             }
             if (j == i || r2 >= k.support2)
                 continue;
@@ -163,13 +169,13 @@ void check_loops_against_brute_force(int dim)
             if (!wall[j])
                 dr += phys_delta_diffusion(dhc, m[j] / rho[j], rho[i], rho[j], hyd * gdx, dwr);
         }
-        if (i < sim->n_owned && wall[i]) {
+        if (i < sim->dc.n_owned && wall[i]) {
             nwall++;
             double pw = 0.0;
             if (sw > 0.0) {
                 double gs = 0.0;
                 for (int c = 0; c < dim; c++)
-                    gs += sim->fext[c] * sr[c];
+                    gs += sim->model.fext[c] * sr[c];
                 pw = std::max(0.0, (sp + gs) / sw);
             }
             ASSERT_NEAR(p[i], pw, 1e-9 * (std::fabs(pw) + 1.0)) << "wall " << i;
@@ -202,7 +208,7 @@ TEST(WcsphLoops, MomentumConservedPairByPair)
     Sim a;
     ASSERT_EQ(a.start(text), SPH_OK) << sph_sim_error(a.sim);
     ASSERT_EQ(a.run_to_end(), SPH_OK) << sph_sim_error(a.sim);
-    const double *v = a.field<double>(a.sim->f_vel), *m = a.field<double>(a.sim->f_mass);
+    const double *v = a.field<double>(a.sim->f.vel), *m = a.field<double>(a.sim->f.mass);
     double p[2] = {0, 0}, mass = 0, scale = 0;
     for (size_t i = 0; i < a.sim->reg.n; i++) {
         for (int c = 0; c < 2; c++) {
@@ -225,12 +231,12 @@ struct ColumnFigures {
 // floor layer away from the side walls, as a ratio to rho_0 g H.
 ColumnFigures column_figures(const sph_sim *sim, double spacing, double margin = 2.0)
 {
-    const double *x = (const double *)fields_data(&sim->reg, sim->f_pos);
-    const double *v = (const double *)fields_data(&sim->reg, sim->f_vel);
-    const double *p = (const double *)fields_data(&sim->reg, sim->f_p);
-    const double *m = (const double *)fields_data(&sim->reg, sim->f_mass);
-    const uint8_t *wall = (const uint8_t *)fields_data(&sim->reg, sim->f_wall);
-    const double rho0 = sim->sc.rest_density, P = rho0 * kG * kDepth, s2 = margin * sim->support;
+    const double *x = (const double *)fields_data(&sim->reg, sim->f.pos);
+    const double *v = (const double *)fields_data(&sim->reg, sim->f.vel);
+    const double *p = (const double *)fields_data(&sim->reg, sim->f.p);
+    const double *m = (const double *)fields_data(&sim->reg, sim->f.mass);
+    const uint8_t *wall = (const uint8_t *)fields_data(&sim->reg, sim->f.wall);
+    const double rho0 = sim->sc.rest_density, P = rho0 * kG * kDepth, s2 = margin * sim->model.support;
     ColumnFigures c = {0, 0, 0, 0, 0, 0};
     double mass = 0, ke = 0;
     for (size_t i = 0; i < sim->reg.n; i++) {
@@ -284,9 +290,9 @@ TEST(WcsphColumn, EveryIntegratorHoldsTheColumnAndTheWallsStayPut)
         // Walls in id order, to compare after the run (the sort reorders them).
         auto walls = [&]() {
             std::vector<std::vector<double>> w;
-            const double *x = a.field<double>(a.sim->f_pos);
-            const int64_t *id = a.field<int64_t>(a.sim->f_id);
-            const uint8_t *wl = a.field<uint8_t>(a.sim->f_wall);
+            const double *x = a.field<double>(a.sim->f.pos);
+            const int64_t *id = a.field<int64_t>(a.sim->f.id);
+            const uint8_t *wl = a.field<uint8_t>(a.sim->f.wall);
             for (size_t i = 0; i < a.sim->reg.n; i++)
                 if (wl[i])
                     w.push_back({(double)id[i], x[2 * i], x[2 * i + 1]});
@@ -343,13 +349,13 @@ TEST(WcsphDamBreak, FrontFollowsMartinMoyceAtACoarseResolution)
     std::vector<std::pair<double, double>> sim_front; // (T, Z)
     while (!sph_sim_done(a.sim)) {
         ASSERT_EQ(sph_sim_step(a.sim), SPH_OK) << sph_sim_error(a.sim);
-        const double *x = a.field<double>(a.sim->f_pos);
-        const uint8_t *wall = a.field<uint8_t>(a.sim->f_wall);
+        const double *x = a.field<double>(a.sim->f.pos);
+        const uint8_t *wall = a.field<uint8_t>(a.sim->f.wall);
         double xf = 0;
         for (size_t i = 0; i < a.sim->reg.n; i++)
             if (!wall[i] && x[2 * i + 1] < spacing)
                 xf = std::max(xf, x[2 * i]);
-        sim_front.push_back({a.sim->time * std::sqrt(2 * g / a_col), (xf + 0.5 * spacing) / a_col});
+        sim_front.push_back({a.sim->clock.time * std::sqrt(2 * g / a_col), (xf + 0.5 * spacing) / a_col});
     }
     double se = 0;
     int np = 0;

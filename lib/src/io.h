@@ -23,7 +23,7 @@
 #include <stdio.h>
 
 #include "base/common.h"
-#include "fields.h"
+#include "particles/fields.h"
 
 #ifdef __cplusplus
 extern "C" {

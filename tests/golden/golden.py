@@ -37,10 +37,10 @@ CSV_SKIP = {"wall_seconds", "ranks", "imbalance"}
 ATTR_SKIP = {"version", "scene_text"}
 
 
-def hash_snapshot(path, h):
+def hash_snapshot(path, h, ignore=()):
     with h5py.File(path, "r") as f:
         for name in sorted(f.attrs):
-            if name in ATTR_SKIP:
+            if name in ATTR_SKIP or name in ignore:
                 continue
             v = np.asarray(f.attrs[name])
             if v.dtype.kind in "iuf":
@@ -65,7 +65,7 @@ def hash_energy_log(path, h):
         h.update((",".join(r[i] for i in keep) + "\n").encode())
 
 
-def run_scene(sph, scene, out, threads, ranks):
+def run_scene(sph, scene, out, threads, ranks, ignore=()):
     env = dict(os.environ, OMP_NUM_THREADS=str(threads))
     cmd = [sph, "run", scene, "--steps", str(STEPS), "--snapshot-every", str(STEPS),
            "--out", out, "--quiet"]
@@ -81,7 +81,7 @@ def run_scene(sph, scene, out, threads, ranks):
     if want not in snaps:
         raise RuntimeError("%s: no snapshot %s in %s (found %s)" % (scene, want, out, snaps))
     h = hashlib.sha256()
-    hash_snapshot(os.path.join(out, want), h)
+    hash_snapshot(os.path.join(out, want), h, ignore)
     hash_energy_log(os.path.join(out, name + "_energy.csv"), h)
     return name, h.hexdigest()
 
@@ -97,7 +97,7 @@ def compute(args):
         got = {}
         for sc in scenes(args):
             out = os.path.join(tmp, os.path.basename(sc))
-            name, digest = run_scene(args.sph, sc, out, args.threads, args.ranks)
+            name, digest = run_scene(args.sph, sc, out, args.threads, args.ranks, args.ignore_attr)
             got[name] = digest
             print("%-28s %s" % (name, digest), flush=True)
         return got
@@ -112,6 +112,9 @@ def main():
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--ranks", type=int, default=1)
     ap.add_argument("--list", default=os.path.join(HERE, "hashes.txt"))
+    ap.add_argument("--ignore-attr", action="append", default=[],
+                    help="leave this snapshot attribute out (to show that a change of the "
+                         "attribute set left every other bit alone; not for the tests)")
     args = ap.parse_args()
     got = compute(args)
     if args.mode == "regen":

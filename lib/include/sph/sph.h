@@ -90,8 +90,11 @@ int sph_sim_is_root(const sph_sim *sim);
 double sph_sim_time(const sph_sim *sim);
 double sph_sim_end_time(const sph_sim *sim);
 double sph_sim_dt(const sph_sim *sim);
-/* Particles over all ranks (sph_sim_field gives this rank's). */
+/* Particles over all ranks. Under MPI each rank holds only its own: loop over a field with
+ * sph_sim_local_count (or the count sph_sim_field returns), never with this one. */
 size_t sph_sim_particle_count(const sph_sim *sim);
+/* Particles this rank holds (equal to sph_sim_particle_count on one rank). */
+size_t sph_sim_local_count(const sph_sim *sim);
 int sph_sim_dimension(const sph_sim *sim);
 void sph_sim_energy(const sph_sim *sim, sph_energy *e);
 const char *sph_sim_xdmf_path(const sph_sim *sim);
@@ -102,11 +105,15 @@ int sph_sim_stage_times(const sph_sim *sim, double *seconds, const char **names,
  * grid's per-particle indices (capacity slack excluded). */
 size_t sph_sim_bytes_per_particle(const sph_sim *sim);
 
-/* Read-only access to a per-particle field by registry name ("position", "velocity",
- * "density", ...). Particles are in the library's internal (cell, id) order.
- * *type is 'd' (double), 'l' (int64) or 'b' (uint8). Returns SPH_ERR_INPUT if absent. */
-sph_status sph_sim_field(const sph_sim *sim, const char *name, const void **data, int *components,
-                         char *type);
+/* Read-only access to a per-particle field of this rank by registry name ("position",
+ * "velocity", "density", "id", ...). *count (may be NULL) receives the number of particles
+ * in the array: this rank's, sph_sim_local_count. The array holds *components values per
+ * particle, back to back. Particles are in the library's (cell, id) order, which changes
+ * from step to step (and, under MPI, particles move between ranks): the "id" field is the
+ * one that tracks a particle. *type is 'd' (double), 'l' (int64) or 'b' (uint8). The
+ * pointer is valid until the next step. Returns SPH_ERR_INPUT if the field is absent. */
+sph_status sph_sim_field(const sph_sim *sim, const char *name, const void **data, size_t *count,
+                         int *components, char *type);
 
 /* Snapshot header without loading a simulation: for `sph info`. Writes text to *out
  * (malloc'ed, caller frees). */

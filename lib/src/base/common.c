@@ -1,6 +1,8 @@
 /* common: see common.h. */
 #include "base/common.h"
 
+#include <time.h>
+
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -44,4 +46,11 @@ char *str_dup(const char *s)
     if (d)
         memcpy(d, s, n);
     return d;
+}
+
+double now_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }

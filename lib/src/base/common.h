@@ -48,6 +48,9 @@ int size_mul(size_t a, size_t b, size_t *out);
 void *aligned_calloc(size_t n);
 void aligned_free(void *p);
 
+/* Monotonic wall-clock seconds (stage timers, progress). */
+double now_seconds(void);
+
 /* Duplicate a string with malloc (NULL on failure). */
 char *str_dup(const char *s);
 

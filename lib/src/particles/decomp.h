@@ -15,37 +15,63 @@
 #ifndef SPH_DECOMP_H
 #define SPH_DECOMP_H
 
-#include "sim_internal.h"
+#include "base/common.h"
+#include "particles/cells.h"
+#include "particles/fields.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+/* The decomposition's own state, and what it works on (bound once by decomp_bind). With
+ * one rank: bounds [0, nlayers], no halo. */
+typedef struct decomp_state {
+    int nranks, rank;
+    int slab_axis;             /* 0 = x, 1 = y, 2 = z */
+    int *bounds;               /* nranks + 1 layer boundaries */
+    int layer_lo, layer_hi;    /* this rank's layers */
+    size_t cell_lo, cell_hi;   /* this rank's cells: the pair loops run over these */
+    size_t n_owned, halo_lo, halo_hi;
+    double imbalance;          /* max / mean particles per rank at the last balance */
+    int64_t migrated;          /* particles received by the last migration */
+    long balanced_step;        /* step of the last load balance */
+    fields_registry *reg;
+    cells_grid *grid;
+    int f_pos, dim;
+    const char *file; /* the scene file, for messages */
+    sph_error *err;
+} decomp_state;
+
+/* Points the decomposition at the particles it distributes (before decomp_init). */
+void decomp_bind(decomp_state *dc, fields_registry *reg, cells_grid *grid, int f_pos, int dim,
+                 const char *file, sph_error *err);
+void decomp_free(decomp_state *dc);
 
 /* Bounds for P ranks from a per-layer particle histogram (count per layer, nlayers): the
  * cumulative count is split as evenly as cell layers allow, each rank at least `min_layers`
  * layers. bounds has P + 1 entries. Returns 0 when nlayers < P * min_layers. */
 int decomp_split(const int64_t *hist, int nlayers, int P, int min_layers, int *bounds);
 
-/* Sets up the slab axis and the first bounds from the particles every rank holds now (all
+/* Sets up the first bounds (along dc->slab_axis, set by the caller) from the particles every rank holds now (all
  * of them, at init or restart), then keeps only this rank's. */
-sph_status decomp_init(sph_sim *sim);
+sph_status decomp_init(decomp_state *dc);
 /* Recomputes the bounds from the global histogram (every balance_interval steps). */
-sph_status decomp_balance(sph_sim *sim);
+sph_status decomp_balance(decomp_state *dc);
 /* Sends every owned particle outside this rank's slab to its owner (all FIELD_SORT fields). */
-sph_status decomp_migrate(sph_sim *sim);
+sph_status decomp_migrate(decomp_state *dc);
 /* After the owned particles are sorted: receive the halos (FIELD_HALO fields). */
-sph_status decomp_halo_build(sph_sim *sim);
+sph_status decomp_halo_build(decomp_state *dc);
 /* Re-send the named fields (density, pressure) of the same halo particles. */
-sph_status decomp_halo_refresh(sph_sim *sim, const int *fields, int nfields);
+sph_status decomp_halo_refresh(decomp_state *dc, const int *fields, int nfields);
 /* Drop the halo copies: the owned particles move to the front, n = owned. */
-void decomp_halo_strip(sph_sim *sim);
+void decomp_halo_strip(decomp_state *dc);
 /* 1 if a position lies in this rank's slab. */
-int decomp_owns(const sph_sim *sim, const double *x);
+int decomp_owns(const decomp_state *dc, const double *x);
 /* Rank 0 receives every rank's particles (fields with any of `mask`) in global order into
  * `out` (initialised here with the same fields); other ranks get an empty registry. */
-sph_status decomp_gather(sph_sim *sim, unsigned mask, fields_registry *out);
+sph_status decomp_gather(decomp_state *dc, unsigned mask, fields_registry *out);
 /* Keep only the particles this rank owns (after every rank read or made all of them). */
-void decomp_keep_own(sph_sim *sim);
+void decomp_keep_own(decomp_state *dc);
 
 #ifdef __cplusplus
 }

@@ -1,5 +1,8 @@
 /* boundary: see boundary.h. */
-#include "boundary.h"
+#include "step/boundary.h"
+
+#include "base/exact_sum.h"
+#include "step/energy.h"
 
 #include <string.h>
 
@@ -12,8 +15,8 @@ static int boundary_particle(const sph_sim *sim, double *x, double *v, double *v
     if (sc->box_walls) {
         for (int k = 0; k < dim; k++) {
             /* The open face is the one gravity points away from. */
-            int open_hi = sc->box_open_top && sim->zhat[k] > 0.5;
-            int open_lo = sc->box_open_top && sim->zhat[k] < -0.5;
+            int open_hi = sc->box_open_top && sim->model.zhat[k] > 0.5;
+            int open_lo = sc->box_open_top && sim->model.zhat[k] < -0.5;
             double n[3] = {0, 0, 0};
             if (!open_lo && x[k] < sc->domain.lo[k]) {
                 x[k] = sc->domain.lo[k];
@@ -50,21 +53,21 @@ double boundary_apply(sph_sim *sim)
 {
     const size_t n = sim->reg.n;
     const int dim = sim->sc.dim;
-    double *x = fields_data(&sim->reg, sim->f_pos);
-    double *v = fields_data(&sim->reg, sim->f_vel);
-    double *vh = sim->f_vhalf >= 0 ? fields_data(&sim->reg, sim->f_vhalf) : NULL;
+    double *x = fields_data(&sim->reg, sim->f.pos);
+    double *v = fields_data(&sim->reg, sim->f.vel);
+    double *vh = sim->f.vel_aux >= 0 ? fields_data(&sim->reg, sim->f.vel_aux) : NULL;
     double *loss = sim->reg.scratch; /* one double per particle fits: scratch >= n * 8 */
     /* Wall particles sit outside the domain on purpose and never move. */
-    const uint8_t *wall = sim->f_wall >= 0 ? fields_data(&sim->reg, sim->f_wall) : NULL;
+    const uint8_t *wall = sim->f.wall >= 0 ? fields_data(&sim->reg, sim->f.wall) : NULL;
 #pragma omp parallel for schedule(static) if(n >= SPH_PAR_MIN)
     for (size_t i = 0; i < n; i++) {
         double *xi = x + i * (size_t)dim, *vi = v + i * (size_t)dim;
         loss[i] = 0.0;
         if (wall && wall[i])
             continue;
-        double before = sim_particle_energy(sim, i, vi);
+        double before = energy_particle(sim, i, vi);
         if (boundary_particle(sim, xi, vi, vh ? vh + i * (size_t)dim : NULL))
-            loss[i] = before - sim_particle_energy(sim, i, vi);
+            loss[i] = before - energy_particle(sim, i, vi);
     }
-    return sim_sum(loss, n);
+    return exact_sum(loss, n);
 }

@@ -1,7 +1,7 @@
 /* kernels: constants of the kernels in kernels.h. 2D constants derived by integrating each
  * radial profile over the disc (the 2D viscosity kernel: 2 pi C int_0^h f(r) r dr = 1 gives
  * C = 10 / (3 pi h^2)). */
-#include "kernels.h"
+#include "physics/kernels.h"
 
 int kernel_setup(kernel_t *k, scene_kernel kind, int dim, double h)
 {

@@ -1,5 +1,5 @@
 /* bounded: alpha selection and the hand-on scan; see bounded.h. */
-#include "bounded.h"
+#include "integrators/bounded.h"
 
 #include <gsl/gsl_poly.h>
 #include <math.h>

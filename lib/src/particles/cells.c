@@ -1,5 +1,5 @@
 /* cells: see cells.h. */
-#include "cells.h"
+#include "particles/cells.h"
 
 #include <math.h>
 #include <stdlib.h>

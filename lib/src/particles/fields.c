@@ -1,5 +1,5 @@
 /* fields: see fields.h. */
-#include "fields.h"
+#include "particles/fields.h"
 
 #include <string.h>
 
@@ -23,7 +23,7 @@ void fields_free(fields_registry *r)
     memset(r, 0, sizeof *r);
 }
 
-static size_t elem_bytes(const fields_desc *d) { return fields_type_size(d->type) * (size_t)d->ncomp; }
+size_t fields_elem_bytes(const fields_desc *d) { return fields_type_size(d->type) * (size_t)d->ncomp; }
 
 int fields_find(const fields_registry *r, const char *name)
 {
@@ -47,7 +47,7 @@ int fields_add(fields_registry *r, const char *name, const char *unit, fields_ty
     d->ncomp = ncomp;
     d->flags = flags;
     size_t cap = r->cap ? r->cap : 1, bytes;
-    if (!size_mul(cap, elem_bytes(d), &bytes))
+    if (!size_mul(cap, fields_elem_bytes(d), &bytes))
         return -1;
     d->data = aligned_calloc(bytes);
     if (!d->data)
@@ -80,12 +80,12 @@ int fields_reserve(fields_registry *r, size_t need)
     size_t maxbytes = 0;
     for (int i = 0; i < r->count; i++) {
         size_t bytes;
-        if (!size_mul(cap, elem_bytes(&r->f[i]), &bytes))
+        if (!size_mul(cap, fields_elem_bytes(&r->f[i]), &bytes))
             goto fail;
         nd[i] = aligned_calloc(bytes);
         if (!nd[i])
             goto fail;
-        memcpy(nd[i], r->f[i].data, r->n * elem_bytes(&r->f[i]));
+        memcpy(nd[i], r->f[i].data, r->n * fields_elem_bytes(&r->f[i]));
         if (bytes > maxbytes)
             maxbytes = bytes;
     }
@@ -113,7 +113,7 @@ int fields_resize(fields_registry *r, size_t n)
         return 0;
     if (n > r->n)
         for (int i = 0; i < r->count; i++) {
-            size_t eb = elem_bytes(&r->f[i]);
+            size_t eb = fields_elem_bytes(&r->f[i]);
             memset((char *)r->f[i].data + r->n * eb, 0, (n - r->n) * eb);
         }
     r->n = n;
@@ -127,7 +127,7 @@ void fields_permute(fields_registry *r, const uint32_t *perm, unsigned mask)
         fields_desc *d = &r->f[k];
         if ((d->flags & mask) != mask)
             continue;
-        const size_t eb = elem_bytes(d);
+        const size_t eb = fields_elem_bytes(d);
         char *src = d->data, *dst = r->scratch;
         /* Specialised copies for the common element sizes keep the gather vectorisable. */
         if (eb == 8) {
@@ -141,8 +141,106 @@ void fields_permute(fields_registry *r, const uint32_t *perm, unsigned mask)
             for (size_t i = 0; i < n; i++)
                 memcpy(dst + i * eb, src + (size_t)perm[i] * eb, eb);
         }
-        /* Swap buffers: the old array becomes scratch (same capacity-sized allocation only
-         * if sizes match; otherwise copy back). */
+        /* Copied back rather than swapped: the scratch buffer is sized for the largest
+         * element, not per field, and a field's array must stay its own allocation. */
         memcpy(src, dst, n * eb);
     }
+}
+
+/* ---------------------------------------------------------------- records of particles */
+
+static int selected(const fields_registry *r, fields_sel s, int q, int *k)
+{
+    if (s.list) {
+        *k = s.list[q];
+        return 1;
+    }
+    *k = q;
+    const unsigned fl = r->f[q].flags;
+    return (fl & s.all) == s.all && (s.any == 0 || (fl & s.any));
+}
+
+static int sel_count(const fields_registry *r, fields_sel s) { return s.list ? s.nlist : r->count; }
+
+size_t fields_record_bytes(const fields_registry *r, fields_sel s)
+{
+    size_t b = 0;
+    int k;
+    for (int q = 0; q < sel_count(r, s); q++)
+        if (selected(r, s, q, &k))
+            b += fields_elem_bytes(&r->f[k]);
+    return b;
+}
+
+void fields_pack(const fields_registry *r, fields_sel s, const size_t *idx, size_t first,
+                 size_t n, char *buf)
+{
+    const size_t rb = fields_record_bytes(r, s);
+    size_t off = 0;
+    int k;
+    for (int q = 0; q < sel_count(r, s); q++) {
+        if (!selected(r, s, q, &k))
+            continue;
+        const fields_desc *d = &r->f[k];
+        const size_t eb = fields_elem_bytes(d);
+        for (size_t p = 0; p < n; p++)
+            memcpy(buf + p * rb + off, (const char *)d->data + (idx ? idx[p] : first + p) * eb, eb);
+        off += eb;
+    }
+}
+
+void fields_unpack(fields_registry *r, fields_sel s, const char *buf, size_t n, size_t at)
+{
+    const size_t rb = fields_record_bytes(r, s);
+    size_t off = 0;
+    int k;
+    for (int q = 0; q < sel_count(r, s); q++) {
+        if (!selected(r, s, q, &k))
+            continue;
+        fields_desc *d = &r->f[k];
+        const size_t eb = fields_elem_bytes(d);
+        for (size_t p = 0; p < n; p++)
+            memcpy((char *)d->data + (at + p) * eb, buf + p * rb + off, eb);
+        off += eb;
+    }
+}
+
+void fields_move_range(fields_registry *r, size_t from, size_t to, size_t n)
+{
+    if (from == to || n == 0)
+        return;
+    for (int k = 0; k < r->count; k++) {
+        const size_t eb = fields_elem_bytes(&r->f[k]);
+        char *d = r->f[k].data;
+        memmove(d + to * eb, d + from * eb, n * eb);
+    }
+}
+
+void fields_compact(fields_registry *r, const unsigned char *keep)
+{
+    size_t w = 0;
+    for (size_t i = 0; i < r->n; i++)
+        if (keep[i]) {
+            if (w != i)
+                for (int k = 0; k < r->count; k++) {
+                    const size_t eb = fields_elem_bytes(&r->f[k]);
+                    char *d = r->f[k].data;
+                    memcpy(d + w * eb, d + i * eb, eb);
+                }
+            w++;
+        }
+    r->n = w;
+}
+
+size_t fields_bytes_per_particle(const fields_registry *r, size_t *largest)
+{
+    size_t b = 0, maxf = 0;
+    for (int i = 0; i < r->count; i++) {
+        const size_t e = fields_elem_bytes(&r->f[i]);
+        b += e;
+        maxf = e > maxf ? e : maxf;
+    }
+    if (largest)
+        *largest = maxf;
+    return b;
 }

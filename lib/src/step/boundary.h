@@ -1,4 +1,4 @@
-/* boundary: wall collisions (METHOD.md 4.3, 4.12): a particle that crossed a wall is put
+/* boundary: wall collisions (docs/METHOD.md (4.12)): a particle that crossed a wall is put
  * back on it and its velocity becomes v - (1 + lambda)(v . n) n when it moves outward.
  *
  * Invariants:
@@ -10,7 +10,7 @@
 #ifndef SPH_BOUNDARY_H
 #define SPH_BOUNDARY_H
 
-#include "sim_internal.h"
+#include "state.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -28,8 +28,8 @@ static inline void boundary_reflect(int dim, double *v, const double *n, double 
             v[k] -= (1.0 + lambda) * vn * n[k];
 }
 
-/* Applies every wall to positions and velocities (and to v_half, the leapfrog velocity, when
- * present). Returns the energy removed (J). */
+/* Applies every wall to positions and velocities (and to the integrator's second velocity
+ * f.vel_aux, when it has one). Returns the energy removed (J). */
 double boundary_apply(sph_sim *sim);
 
 #ifdef __cplusplus

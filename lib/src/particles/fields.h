@@ -70,6 +70,32 @@ int fields_reserve(fields_registry *r, size_t need);
 /* Set n (reserving as needed); new elements are zero. 0 on failure. */
 int fields_resize(fields_registry *r, size_t n);
 
+/* Bytes of one particle's element of a field. */
+size_t fields_elem_bytes(const fields_desc *d);
+/* Bytes of one particle over every field; *largest (may be NULL) gets the largest element. */
+size_t fields_bytes_per_particle(const fields_registry *r, size_t *largest);
+
+/* A selection of fields for records (migration, halos, gathering): with `list` the listed
+ * indices in that order; otherwise, in registry order, the fields carrying all of `all`
+ * flags and, when `any` is not 0, at least one of `any`. A record is one particle's
+ * elements of the selected fields, back to back. */
+typedef struct fields_sel {
+    unsigned all, any;
+    const int *list;
+    int nlist;
+} fields_sel;
+
+size_t fields_record_bytes(const fields_registry *r, fields_sel s);
+/* Records of particles idx[0..n) (idx NULL: first, first + 1, ...) into buf. */
+void fields_pack(const fields_registry *r, fields_sel s, const size_t *idx, size_t first,
+                 size_t n, char *buf);
+/* n records into particles [at, at + n), already allocated. */
+void fields_unpack(fields_registry *r, fields_sel s, const char *buf, size_t n, size_t at);
+/* Moves particles [from, from + n) to [to, to + n) in every field (ranges may overlap). */
+void fields_move_range(fields_registry *r, size_t from, size_t to, size_t n);
+/* Keeps the particles with keep[i] != 0, in order; n becomes their count. */
+void fields_compact(fields_registry *r, const unsigned char *keep);
+
 /* out[i] = in[perm[i]] for every field carrying all of `mask` flags. perm has r->n entries. */
 void fields_permute(fields_registry *r, const uint32_t *perm, unsigned mask);
 

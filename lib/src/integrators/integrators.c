@@ -1,0 +1,30 @@
+/* integrators: the table of integrators (integrator.h) and the step every one shares.
+ * Adding an integrator: its file and one line here. */
+#include "integrators/integrator.h"
+
+#include "integrators/cfl.h"
+#include "step/rates.h"
+
+extern const integrator_ops integrator_euler, integrator_modified_euler, integrator_midpoint,
+    integrator_rk4, integrator_leapfrog, integrator_energy_bounded;
+
+static const integrator_ops *const table[] = {
+    &integrator_euler, &integrator_modified_euler, &integrator_midpoint,
+    &integrator_rk4,   &integrator_leapfrog,       &integrator_energy_bounded};
+
+const integrator_ops *integrator_for(scene_integrator id)
+{
+    for (size_t k = 0; k < sizeof table / sizeof table[0]; k++)
+        if (table[k]->id == id)
+            return table[k];
+    return NULL;
+}
+
+sph_status integrator_step(sph_sim *sim)
+{
+    sph_status st = rates_compute(sim);
+    if (st != SPH_OK)
+        return st;
+    sim->clock.dt = sim->sc.adaptive ? cfl_dt(sim) : sim->sc.dt;
+    return sim->integ->step(sim, sim->clock.dt);
+}

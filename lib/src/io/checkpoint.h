@@ -1,0 +1,41 @@
+/* checkpoint: what a run writes and reads back: snapshots (serial, gathered, or written by
+ * every rank into one file), the XDMF series, the energy log line of every step, the
+ * resolved scene, and the restart from a snapshot.
+ *
+ * Invariants:
+ * - A snapshot holds all state needed to continue bit-identically: every RESTART field and,
+ *   as attributes, the counters of the run, the build, the energy reference and whatever
+ *   the integrator saves (integrator_ops.save/restore). Its rows are in the global
+ *   (cell, id) order, whatever the rank count.
+ * - The scene stored in a snapshot is the resolved dump without its provenance comments, so
+ *   a run restarted from it stores the very same text again.
+ * - Every function here is collective under MPI and returns the same status on every rank;
+ *   rank 0 alone writes the series, the log and the resolved scene. */
+#ifndef SPH_CHECKPOINT_H
+#define SPH_CHECKPOINT_H
+
+#include "state.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Output directory, the energy log (appending on a restart), <name>_used.yaml. */
+sph_status checkpoint_open_outputs(sph_sim *sim, int append);
+/* The XDMF attributes: every OUTPUT or RESTART field but the position. */
+void checkpoint_series_fields(sph_sim *sim);
+/* Density and pressure at the current positions, then the snapshot and its series entry. */
+sph_status checkpoint_write(sph_sim *sim);
+/* The energy log's line of this step (rank 0). */
+sph_status checkpoint_log_line(sph_sim *sim);
+/* 1 when a snapshot is due after this step (--snapshot-every, or output.interval). */
+int checkpoint_due(sph_sim *sim);
+/* The state of a snapshot into the initialised fields and counters. */
+sph_status checkpoint_restore(sph_sim *sim, const char *path);
+/* Loads the scene a snapshot stores. */
+sph_status checkpoint_read_scene(sph_sim *sim, const char *path);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

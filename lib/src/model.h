@@ -1,0 +1,26 @@
+/* model: the init-time choice of what a scene runs (model.c's header comment). */
+#ifndef SPH_MODEL_H
+#define SPH_MODEL_H
+
+#include "state.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The scheme and integrator from their tables; the model.* switches; gravity. */
+sph_status model_choose(sph_sim *sim);
+/* The kernels of each use, the largest support, the slab axis and the grid (which covers
+ * the wall layers). */
+sph_status model_setup_kernels(sph_sim *sim);
+/* Every field the scene's passes, scheme and integrator need. */
+sph_status model_register_fields(sph_sim *sim);
+/* model.mass0: fluid.mass, or derived so the initial lattice has the scheme's density. */
+void model_set_mass(sph_sim *sim);
+/* model.fext and model.fsched at the current time: gravity plus the scheduled forces. */
+void model_body_forces(sph_sim *sim);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

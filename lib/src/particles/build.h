@@ -1,0 +1,34 @@
+/* build: the particles a scene starts with and adds: fluid blocks on a lattice, wall
+ * particles outside the walled faces and in the obstacles, emitters, and the particle mass.
+ *
+ * Invariants:
+ * - Lattice points lie at cell centres lo + (i + 1/2) s, x fastest; ids are assigned in
+ *   creation order from build.next_id (blocks, then walls, then emitters in emission
+ *   order), so ids and positions do not depend on the thread or rank count.
+ * - Jitter comes from one seeded generator (fluid.seed) drawn in lattice order.
+ * - Under MPI every rank makes every block and wall particle (decomp keeps its own); an
+ *   emitted particle is added by the rank that owns its position, and every rank counts its
+ *   id. */
+#ifndef SPH_BUILD_H
+#define SPH_BUILD_H
+
+#include "state.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The particle mass at which the summation density of an infinite lattice at fluid.spacing
+ * equals `density`. */
+double build_lattice_mass(const sph_sim *sim, double density);
+/* The fluid blocks (less what lies in obstacles), with the hydrostatic start's densities. */
+sph_status build_blocks(sph_sim *sim);
+/* Wall particles (when the scene has them): layers outside every walled face, obstacles. */
+sph_status build_walls(sph_sim *sim);
+/* Emitted particles due by time t. */
+sph_status build_emit(sph_sim *sim, double t);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,36 @@
+/* density: see density.h. */
+#include "physics/density.h"
+
+#include "physics/neighbours.h"
+
+typedef struct density_ctx {
+    const double *x, *m;
+    double *rho;
+    int64_t *nbr;    /* neighbour counts, when asked for */
+    uint64_t *nmask; /* the masks left for the later passes */
+    kernel_t kd;
+} density_ctx;
+
+#define DIM 2
+#define NB(name) name##_2d
+#include "physics/density_loops.inc"
+#undef DIM
+#undef NB
+#define DIM 3
+#define NB(name) name##_3d
+#include "physics/density_loops.inc"
+#undef DIM
+#undef NB
+
+void density_summation(sph_sim *sim)
+{
+    const fields_registry *r = &sim->reg;
+    const density_ctx ctx = {fields_data(r, sim->f.pos),  fields_data(r, sim->f.mass),
+                             fields_data(r, sim->f.rho),  fields_data(r, sim->f.nbr),
+                             fields_data(r, sim->f.nmask), sim->model.kd};
+    /* This rank's cells only: halo particles are neighbours, not outputs. */
+    const size_t lo = sim->dc.cell_lo, hi = sim->dc.cell_hi;
+    sim->pass_failed |= sim->sc.dim == 2 ? density_loop_2d(&sim->grid, lo, hi, r->n, &ctx)
+                                            : density_loop_3d(&sim->grid, lo, hi, r->n, &ctx);
+    sim->mask_valid = 1;
+}

@@ -1,0 +1,23 @@
+/* density: the summation density rho_i = sum_j m_j W(r_ij) (docs/METHOD.md (2.15)), the
+ * pass both schemes run when the density is summed rather than integrated.
+ *
+ * Invariants:
+ * - Self term included; neighbours in (cell, id) order, so rho is bit-identical for any
+ *   thread or rank count.
+ * - It leaves f.nmask, the candidates that passed its distance test, and sets mask_valid:
+ *   the later passes of the same rate evaluation read their neighbours from it. */
+#ifndef SPH_DENSITY_H
+#define SPH_DENSITY_H
+
+#include "state.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+void density_summation(sph_sim *sim);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

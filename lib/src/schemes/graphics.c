@@ -1,0 +1,150 @@
+/* graphics: the seed's scheme, after Müller et al. (2003): summation density,
+ * p = k (rho - rho_0), the symmetric pressure force and the viscosity-kernel laplacian, with
+ * optional XSPH, internal energy and colour field (docs/METHOD.md, chapter 4).
+ *
+ * Invariants:
+ * - The force pass is a gather loop over the density pass's neighbours (its mask when the
+ *   supports agree), in (cell, id) order: bit-identical for any thread or rank count.
+ * - The seed's default pair (spiky pressure, viscosity-kernel laplacian, no internal energy
+ *   or colour field) has a fast path with the kernels written out; it computes the same
+ *   expressions as the general path. */
+#include <math.h>
+
+#include "physics/neighbours.h"
+#include "physics/pairs.h"
+#include "schemes/graphics_pairs.h"
+#include "schemes/scheme.h"
+
+typedef struct graphics_force_ctx {
+    const double *x, *v, *rho, *p, *vol, *pvol;
+    double *acc, *de, *xs, *col, *nrm;
+    uint8_t *surf;
+    const uint64_t *nmask;
+    kernel_t kp, kv, kd, kc;
+    double s2, mu, thr;
+    int use_visc, use_xsph, use_e, use_surf, fast, have_mask;
+} graphics_force_ctx;
+
+#define DIM 2
+#define NB(name) name##_2d
+#include "schemes/graphics_loops.inc"
+#undef DIM
+#undef NB
+#define DIM 3
+#define NB(name) name##_3d
+#include "schemes/graphics_loops.inc"
+#undef DIM
+#undef NB
+
+static void graphics_kernels(const scene *sc, scene_kernel out[4])
+{
+    out[0] = sc->k_density;
+    out[1] = sc->k_pressure;
+    out[2] = sc->k_viscosity;
+    out[3] = sc->k_colour;
+}
+
+static sph_status graphics_check_scene(const scene *sc, sph_error *err)
+{
+    if (sc->k_density == KERNEL_VISCOSITY)
+        return err_set(err, SPH_ERR_INPUT,
+                       "%s: key 'kernel.density': the viscosity kernel is singular at r = 0 and "
+                       "cannot sum densities", sc->file);
+    return SPH_OK;
+}
+
+static int graphics_setup(sph_sim *sim)
+{
+    sim->model.viscosity = sim->sc.use_viscosity && sim->sc.viscosity > 0.0;
+    return 1;
+}
+
+static double graphics_lattice_density(const scene *sc) { return sc->mass_density; }
+
+static void graphics_eos(sph_sim *sim)
+{
+    const size_t n = sim->reg.n;
+    const double *rho = fields_data(&sim->reg, sim->f.rho);
+    double *p = fields_data(&sim->reg, sim->f.p);
+    const double k = sim->sc.stiffness, rho0 = sim->sc.rest_density;
+    const int clamp = sim->sc.clamp_pressure;
+#pragma omp parallel for schedule(static) if(n >= SPH_PAR_MIN)
+    for (size_t i = 0; i < n; i++)
+        p[i] = phys_pressure(k, rho0, rho[i], clamp);
+}
+
+/* V_i = m_i / rho_i and P_i = p_i V_i, for every local particle (halo copies included). */
+static void graphics_volumes(sph_sim *sim)
+{
+    const size_t n = sim->reg.n;
+    const double *m = fields_data(&sim->reg, sim->f.mass);
+    const double *rho = fields_data(&sim->reg, sim->f.rho);
+    const double *p = fields_data(&sim->reg, sim->f.p);
+    double *vol = fields_data(&sim->reg, sim->f.vol), *pvol = fields_data(&sim->reg, sim->f.pvol);
+#pragma omp parallel for schedule(static) if(n >= SPH_PAR_MIN)
+    for (size_t i = 0; i < n; i++) {
+        vol[i] = m[i] / rho[i];
+        pvol[i] = p[i] * vol[i];
+    }
+}
+
+static void graphics_forces(sph_sim *sim)
+{
+    const fields_registry *r = &sim->reg;
+    const sim_model *md = &sim->model;
+    const double s2 = md->support * md->support;
+    const double mu = sim->sc.viscosity;
+    const int use_e = md->internal_energy, use_surf = md->surface;
+    graphics_force_ctx c = {
+        fields_data(r, sim->f.pos),    fields_data(r, sim->f.vel),    fields_data(r, sim->f.rho),
+        fields_data(r, sim->f.p),      fields_data(r, sim->f.vol),    fields_data(r, sim->f.pvol),
+        fields_data(r, sim->f.acc),    fields_data(r, sim->f.de),     fields_data(r, sim->f.xsph),
+        fields_data(r, sim->f.colour), fields_data(r, sim->f.normal), fields_data(r, sim->f.surface),
+        fields_data(r, sim->f.nmask),  md->kp, md->kv, md->kd, md->kc, s2, mu,
+        sim->sc.surface_threshold,     md->viscosity && mu > 0.0,     md->xsph, use_e, use_surf,
+        0, 0};
+    c.fast = md->kp.kind == KERNEL_SPIKY && md->kv.kind == KERNEL_VISCOSITY && !use_e &&
+             !use_surf && md->kp.h == md->kv.h;
+    /* The masks hold the density kernel's neighbours: usable when its support is the
+     * force pass's. */
+    c.have_mask = sim->mask_valid && md->kd.support2 == s2;
+    const size_t lo = sim->dc.cell_lo, hi = sim->dc.cell_hi;
+    sim->pass_failed |= sim->sc.dim == 2 ? graphics_forces_loop_2d(&sim->grid, lo, hi, r->n, &c)
+                                         : graphics_forces_loop_3d(&sim->grid, lo, hi, r->n, &c);
+}
+
+/* The sound speed of p = k (rho - rho_0) is sqrt(k); the force criterion keeps its fixed
+ * 0.25, and with viscosity the viscous limit 0.125 h^2 rho_0 / mu applies. */
+static double graphics_max_dt(const sph_sim *sim, double vmax2, double amax2)
+{
+    const double h = sim->model.kd.h, c = sqrt(sim->sc.stiffness);
+    double dt = sim->sc.cfl * h / (c + sqrt(vmax2));
+    if (amax2 > 0.0) {
+        double dta = 0.25 * sqrt(h / sqrt(amax2));
+        if (dta < dt)
+            dt = dta;
+    }
+    if (sim->model.viscosity && sim->sc.viscosity > 0.0 && sim->sc.rest_density > 0.0) {
+        double dtmu = 0.125 * h * h * sim->sc.rest_density / sim->sc.viscosity;
+        if (dtmu < dt)
+            dt = dtmu;
+    }
+    return dt;
+}
+
+const scheme_ops scheme_graphics = {
+    .name = "graphics",
+    .id = SCHEME_GRAPHICS,
+    .continuity = 0,
+    .check_scene = graphics_check_scene,
+    .kernels = graphics_kernels,
+    .setup = graphics_setup,
+    .lattice_density = graphics_lattice_density,
+    .density_of_pressure = NULL,
+    .eos = graphics_eos,
+    .wall_pressure = NULL,
+    .volumes = graphics_volumes,
+    .forces = graphics_forces,
+    .continuity_kick = NULL,
+    .max_dt = graphics_max_dt,
+};

@@ -1,0 +1,101 @@
+/* graphics_loops.inc: the graphics scheme's force pass, per dimension (graphics.c). */
+#include "physics/gather.inc"
+
+static void NB(graphics_forces_cell)(const graphics_force_ctx *ctx, const nbr_cell *cell,
+                                     nbr_buf *b)
+{
+    const double *SPH_RESTRICT x = ctx->x, *SPH_RESTRICT v = ctx->v;
+    const double *SPH_RESTRICT rho = ctx->rho, *SPH_RESTRICT p = ctx->p;
+    const double *SPH_RESTRICT vol = ctx->vol, *SPH_RESTRICT pvol = ctx->pvol;
+    double *SPH_RESTRICT acc = ctx->acc, *SPH_RESTRICT de = ctx->de, *SPH_RESTRICT xs = ctx->xs;
+    double *SPH_RESTRICT col = ctx->col, *SPH_RESTRICT nrm = ctx->nrm;
+    uint8_t *SPH_RESTRICT surf = ctx->surf;
+    const kernel_t kp = ctx->kp, kv = ctx->kv, kd = ctx->kd, kc = ctx->kc;
+    const double s2 = ctx->s2, mu = ctx->mu, thr = ctx->thr;
+    const int use_visc = ctx->use_visc, use_xsph = ctx->use_xsph, use_e = ctx->use_e;
+    const int use_surf = ctx->use_surf, fast = ctx->fast;
+    const int use_mask = ctx->have_mask && cell->ncand <= NBR_MASK_BITS;
+    for (uint32_t i = cell->first; i < cell->end; i++) {
+        const size_t n = NB(gather_pass)(x, i, cell, s2, ctx->nmask, use_mask, b);
+        const uint32_t *idx = b->idx;
+        const double *r2s = b->r2, *dxs = b->dx;
+        const double *vi = v + (size_t)i * DIM;
+        const double pi = p[i], rhoi = rho[i];
+        double f[DIM] = {0}, sx[DIM] = {0}, nv[DIM] = {0}, G[9] = {0};
+        double dei = 0.0, ci = use_surf ? vol[i] * kernel_w(&kc, 0.0) : 0.0;
+        if (fast) {
+            const double h = kp.h, cgp = kp.cg, clv = kv.cl;
+            for (size_t q = 0; q < n; q++) {
+                const uint32_t j = idx[q];
+                if (r2s[q] == 0.0)
+                    continue; /* coincident particles: no direction for a gradient */
+                const double rr = sqrt(r2s[q]), vlj = vol[j];
+                const double *dx = dxs + q * DIM, *vj = v + (size_t)j * DIM;
+                const double hr = h - rr;
+                /* spiky dW/dr / r and the viscosity laplacian (physics/kernels.h) */
+                const double fp = phys_pressure_factor(pi, vlj, pvol[j], cgp * hr * hr / rr);
+                const double fv = use_visc ? phys_viscosity_factor(mu, vlj, clv * hr) : 0.0;
+                for (int k = 0; k < DIM; k++)
+                    f[k] += fp * dx[k] + fv * (vj[k] - vi[k]);
+                if (use_xsph) {
+                    const double fx = phys_xsph_factor(vlj, kernel_w(&kd, r2s[q]));
+                    for (int k = 0; k < DIM; k++)
+                        sx[k] += fx * (vi[k] - vj[k]);
+                }
+            }
+        } else {
+            for (size_t q = 0; q < n; q++) {
+                const uint32_t j = idx[q];
+                const double r2 = r2s[q];
+                if (r2 == 0.0)
+                    continue; /* coincident particles: no direction for a gradient */
+                const double rr = sqrt(r2), vlj = vol[j];
+                const double *dx = dxs + q * DIM, *vj = v + (size_t)j * DIM;
+                const double dwp = kernel_dwdr(&kp, rr) / rr;
+                const double fp = phys_pressure_factor(pi, vlj, pvol[j], dwp);
+                for (int k = 0; k < DIM; k++)
+                    f[k] += fp * dx[k];
+                if (use_visc) {
+                    const double fv = phys_viscosity_factor(mu, vlj, kernel_lap(&kv, rr));
+                    for (int k = 0; k < DIM; k++)
+                        f[k] += fv * (vj[k] - vi[k]);
+                }
+                if (use_xsph) {
+                    const double fx = phys_xsph_factor(vlj, kernel_w(&kd, r2));
+                    for (int k = 0; k < DIM; k++)
+                        sx[k] += fx * (vi[k] - vj[k]);
+                }
+                if (use_e) {
+                    double vdx = 0.0;
+                    for (int k = 0; k < DIM; k++)
+                        vdx += (vi[k] - vj[k]) * dx[k];
+                    dei += phys_energy_pressure(pi, vlj, pvol[j], rhoi, vdx, dwp);
+                    if (use_visc)
+                        for (int a = 0; a < DIM; a++)
+                            for (int c2 = 0; c2 < DIM; c2++)
+                                G[a * 3 + c2] += vlj * (vj[c2] - vi[c2]) * dwp * dx[a];
+                }
+                if (use_surf) {
+                    ci += vlj * kernel_w(&kc, r2);
+                    const double dwc = kernel_dwdr(&kc, rr) / rr;
+                    for (int k = 0; k < DIM; k++)
+                        nv[k] += vlj * dwc * dx[k];
+                }
+            }
+        }
+        for (int k = 0; k < DIM; k++)
+            acc[(size_t)i * DIM + k] = f[k] / rhoi;
+        if (use_xsph)
+            for (int k = 0; k < DIM; k++)
+                xs[(size_t)i * DIM + k] = sx[k];
+        if (use_e)
+            de[i] = dei + (use_visc ? phys_viscous_heating(DIM, G, mu, rhoi) : 0.0);
+        if (use_surf)
+            phys_surface_finish(DIM, nv, ci, thr, col + i, nrm + (size_t)i * DIM, surf + i);
+    }
+}
+
+#define LOOP_NAME NB(graphics_forces_loop)
+#define LOOP_CTX graphics_force_ctx
+#define LOOP_CELL NB(graphics_forces_cell)
+#include "physics/neighbour_loop.inc"

@@ -1,0 +1,64 @@
+/* scheme: the hooks a scheme provides, and the table that picks one by scene.scheme.
+ *
+ * A scheme is one file (graphics.c, wcsph.c) with its pair functions beside it; nothing
+ * outside this folder, the table in schemes.c and the scene key table names a scheme. A
+ * rate evaluation (step/rates.c) calls the hooks in the order they are listed here.
+ *
+ * Invariants:
+ * - Hooks are pure functions of the state they are handed; they write only the fields their
+ *   comment names, for the particles the neighbour loops own (halo copies are refreshed by
+ *   the caller).
+ * - A NULL hook means the scheme has no such pass; the caller skips it. */
+#ifndef SPH_SCHEME_H
+#define SPH_SCHEME_H
+
+#include "state.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+struct scheme_ops {
+    const char *name; /* as in the key table (scheme.name) */
+    scene_scheme id;
+    /* 1 when scheme.density may choose the continuity equation (else the density is always
+     * summed). */
+    int continuity;
+
+    /* ---- at init */
+    /* Cross-key checks of the resolved scene that concern this scheme (file:line:key). */
+    sph_status (*check_scene)(const scene *sc, sph_error *err);
+    /* The kernel of each use (density, pressure, viscosity, colour). */
+    void (*kernels)(const scene *sc, scene_kernel out[4]);
+    /* Model switches and constants: sets model->viscosity from the scene and allocates the
+     * scheme's own constants into sim->scheme_data (freed by the caller). 0 on no memory. */
+    int (*setup)(sph_sim *sim);
+    /* The density an initial lattice's summation density must equal (it sets the mass). */
+    double (*lattice_density)(const scene *sc);
+    /* The density at which the EOS gives pressure p (hydrostatic start); NULL: none. */
+    double (*density_of_pressure)(const sph_sim *sim, double p);
+
+    /* ---- each rate evaluation, in this order */
+    /* f.p from f.rho (and the rules for wall densities). */
+    void (*eos)(sph_sim *sim);
+    /* After the halo refresh of rho and p: wall particles' rho and p from the fluid. */
+    void (*wall_pressure)(sph_sim *sim);
+    /* f.vol = m / rho and f.pvol, the per-particle pressure term of the force pass. */
+    void (*volumes)(sph_sim *sim);
+    /* f.acc (internal acceleration), and where the scene asks: f.drho, f.de, f.xsph, the
+     * colour field. */
+    void (*forces)(sph_sim *sim);
+    /* Continuity with a one-stage integrator: f.drho_kick, after the halo refresh of f.acc. */
+    void (*continuity_kick)(sph_sim *sim);
+
+    /* ---- time step: the scheme's CFL limit from the largest |v|^2 and |a|^2 */
+    double (*max_dt)(const sph_sim *sim, double vmax2, double amax2);
+};
+
+/* The scheme of scene id, or NULL. */
+const scheme_ops *scheme_for(scene_scheme id);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,230 @@
+/* wcsph: the weakly-compressible scheme: Tait EOS, the symmetric pressure gradient,
+ * Monaghan's artificial viscosity, the density by summation or by the continuity equation
+ * with delta-SPH, and wall particles (Adami's extrapolated pressure, or dynamic walls), each
+ * a scene choice (docs/METHOD.md, the weakly-compressible scheme).
+ *
+ * Invariants:
+ * - One kernel (scheme.kernel) for every sum but the colour field's.
+ * - Wall particles take the acceleration that cancels the body force and (Adami) no
+ *   continuity rate: every integrator leaves them exactly at rest.
+ * - Every pass is a gather loop in (cell, id) order: bit-identical for any thread or rank
+ *   count. */
+#include <math.h>
+#include <stdlib.h>
+
+#include "physics/neighbours.h"
+#include "physics/pairs.h"
+#include "schemes/scheme.h"
+#include "schemes/wcsph_pairs.h"
+
+typedef struct wcsph_data {
+    double tait_b; /* B = c0^2 rho0 / gamma, Pa */
+} wcsph_data;
+
+typedef struct wcsph_force_ctx {
+    const double *x, *v, *m, *rho, *vol, *pr;
+    const uint8_t *wall;
+    double *acc, *drho, *de, *xs, *col, *nrm;
+    uint8_t *surf;
+    const uint64_t *nmask;
+    kernel_t k, kd, kc;
+    double fext[3];
+    double s2, dhc, hyd, ach, h2, thr, wcg, wih;
+    int use_visc, use_xsph, use_e, use_surf, cont, dyn_walls, wend, have_mask;
+} wcsph_force_ctx;
+
+typedef struct wcsph_wall_ctx {
+    const double *x;
+    const uint8_t *wall;
+    double *rho, *p;
+    kernel_t kd;
+    double fext[3];
+    double tait_b, rho0, gamma;
+} wcsph_wall_ctx;
+
+typedef struct wcsph_kick_ctx {
+    const double *x, *m, *acc;
+    const uint8_t *wall;
+    double *out;
+    kernel_t k;
+    double fext[3];
+    double s2, wcg, wih;
+    int adami, wend;
+} wcsph_kick_ctx;
+
+#define DIM 2
+#define NB(name) name##_2d
+#include "schemes/wcsph_loops.inc"
+#undef DIM
+#undef NB
+#define DIM 3
+#define NB(name) name##_3d
+#include "schemes/wcsph_loops.inc"
+#undef DIM
+#undef NB
+
+static double tait_b(const sph_sim *sim) { return ((const wcsph_data *)sim->scheme_data)->tait_b; }
+
+static sph_status wcsph_check_scene(const scene *sc, sph_error *err) { return SPH_OK; }
+
+static void wcsph_kernels(const scene *sc, scene_kernel out[4])
+{
+    out[0] = out[1] = out[2] = sc->k_scheme;
+    out[3] = sc->k_colour;
+}
+
+static int wcsph_setup(sph_sim *sim)
+{
+    const scene *sc = &sim->sc;
+    sim->model.viscosity = sc->use_viscosity && sc->av_alpha > 0.0;
+    wcsph_data *d = calloc(1, sizeof *d);
+    if (!d)
+        return 0;
+    d->tait_b = sc->sound_speed * sc->sound_speed * sc->rest_density / sc->eos_gamma;
+    sim->scheme_data = d;
+    return 1;
+}
+
+static double wcsph_lattice_density(const scene *sc) { return sc->rest_density; }
+
+static double wcsph_density_of_pressure(const sph_sim *sim, double p)
+{
+    return phys_tait_density(tait_b(sim), sim->sc.rest_density, sim->sc.eos_gamma, p);
+}
+
+static void wcsph_eos(sph_sim *sim)
+{
+    const size_t n = sim->reg.n;
+    double *rho = fields_data(&sim->reg, sim->f.rho);
+    double *p = fields_data(&sim->reg, sim->f.p);
+    const double b = tait_b(sim), rho0 = sim->sc.rest_density, gam = sim->sc.eos_gamma;
+    const int clamp = sim->sc.clamp_pressure;
+    /* Dynamic walls never go below rho_0: a wall in tension would hold the fluid that leaves
+     * it (the rule of DualSPHysics' dynamic boundaries). Adami walls are set from the fluid
+     * later. */
+    const uint8_t *wall = sim->f.wall >= 0 && !sim->model.adami ? fields_data(&sim->reg, sim->f.wall)
+                                                                : NULL;
+#pragma omp parallel for schedule(static) if(n >= SPH_PAR_MIN)
+    for (size_t i = 0; i < n; i++) {
+        if (wall && wall[i] && rho[i] < rho0)
+            rho[i] = rho0;
+        double pi = phys_tait_pressure(b, rho0, gam, rho[i]);
+        p[i] = clamp && pi < 0.0 ? 0.0 : pi;
+    }
+}
+
+static void wcsph_wall_pressure(sph_sim *sim)
+{
+    if (!sim->model.adami)
+        return;
+    const fields_registry *r = &sim->reg;
+    wcsph_wall_ctx c = {fields_data(r, sim->f.pos), fields_data(r, sim->f.wall),
+                        fields_data(r, sim->f.rho), fields_data(r, sim->f.p),
+                        sim->model.kd, {0, 0, 0}, tait_b(sim), sim->sc.rest_density,
+                        sim->sc.eos_gamma};
+    for (int q = 0; q < 3; q++)
+        c.fext[q] = sim->model.fext[q];
+    const size_t lo = sim->dc.cell_lo, hi = sim->dc.cell_hi;
+    sim->pass_failed |= sim->sc.dim == 2 ? wcsph_wall_loop_2d(&sim->grid, lo, hi, r->n, &c)
+                                         : wcsph_wall_loop_3d(&sim->grid, lo, hi, r->n, &c);
+}
+
+/* V_i = m_i / rho_i and P_i = p_i / rho_i^2, for every local particle (halo copies
+ * included). */
+static void wcsph_volumes(sph_sim *sim)
+{
+    const size_t n = sim->reg.n;
+    const double *m = fields_data(&sim->reg, sim->f.mass);
+    const double *rho = fields_data(&sim->reg, sim->f.rho);
+    const double *p = fields_data(&sim->reg, sim->f.p);
+    double *vol = fields_data(&sim->reg, sim->f.vol), *pvol = fields_data(&sim->reg, sim->f.pvol);
+#pragma omp parallel for schedule(static) if(n >= SPH_PAR_MIN)
+    for (size_t i = 0; i < n; i++) {
+        vol[i] = m[i] / rho[i];
+        pvol[i] = p[i] / (rho[i] * rho[i]);
+    }
+}
+
+static void wcsph_forces(sph_sim *sim)
+{
+    const fields_registry *r = &sim->reg;
+    const sim_model *md = &sim->model;
+    const kernel_t k = md->kp;
+    const double c0 = sim->sc.sound_speed;
+    const int cont = md->continuity && sim->f.drho >= 0;
+    wcsph_force_ctx c = {
+        fields_data(r, sim->f.pos),    fields_data(r, sim->f.vel),    fields_data(r, sim->f.mass),
+        fields_data(r, sim->f.rho),    fields_data(r, sim->f.vol),    fields_data(r, sim->f.pvol),
+        fields_data(r, sim->f.wall),   fields_data(r, sim->f.acc),    fields_data(r, sim->f.drho),
+        fields_data(r, sim->f.de),     fields_data(r, sim->f.xsph),   fields_data(r, sim->f.colour),
+        fields_data(r, sim->f.normal), fields_data(r, sim->f.surface), fields_data(r, sim->f.nmask),
+        .k = k, .kd = md->kd, .kc = md->kc};
+    for (int q = 0; q < 3; q++)
+        c.fext[q] = md->fext[q];
+    c.s2 = md->support * md->support;
+    c.dhc = cont ? sim->sc.delta * k.h * c0 : 0.0;
+    c.hyd = sim->sc.rest_density / (c0 * c0); /* d rho / d p at rest */
+    c.ach = sim->sc.av_alpha * c0 * k.h;
+    c.h2 = k.h * k.h;
+    c.thr = sim->sc.surface_threshold;
+    c.wend = k.kind == KERNEL_WENDLAND;
+    c.wcg = k.cg / k.h;
+    c.wih = 0.5 / k.h;
+    c.use_visc = md->viscosity;
+    c.use_xsph = md->xsph;
+    c.use_e = md->internal_energy;
+    c.use_surf = md->surface;
+    c.cont = cont;
+    c.dyn_walls = cont && !md->adami;
+    c.have_mask = sim->mask_valid && md->kd.support2 == c.s2;
+    const size_t lo = sim->dc.cell_lo, hi = sim->dc.cell_hi;
+    sim->pass_failed |= sim->sc.dim == 2 ? wcsph_forces_loop_2d(&sim->grid, lo, hi, r->n, &c)
+                                         : wcsph_forces_loop_3d(&sim->grid, lo, hi, r->n, &c);
+}
+
+static void wcsph_continuity_kick(sph_sim *sim)
+{
+    const fields_registry *r = &sim->reg;
+    const kernel_t k = sim->model.kp;
+    wcsph_kick_ctx c = {fields_data(r, sim->f.pos), fields_data(r, sim->f.mass),
+                        fields_data(r, sim->f.acc), fields_data(r, sim->f.wall),
+                        fields_data(r, sim->f.drho_kick), k, {0, 0, 0},
+                        sim->model.support * sim->model.support, k.cg / k.h, 0.5 / k.h,
+                        sim->model.adami, k.kind == KERNEL_WENDLAND};
+    for (int q = 0; q < 3; q++)
+        c.fext[q] = sim->model.fext[q];
+    const size_t lo = sim->dc.cell_lo, hi = sim->dc.cell_hi;
+    sim->pass_failed |= sim->sc.dim == 2 ? wcsph_kick_loop_2d(&sim->grid, lo, hi, r->n, &c)
+                                         : wcsph_kick_loop_3d(&sim->grid, lo, hi, r->n, &c);
+}
+
+/* The acoustic limit cfl h / (c_0 + |v|max) and Monaghan's force criterion with the same
+ * cfl. */
+static double wcsph_max_dt(const sph_sim *sim, double vmax2, double amax2)
+{
+    const double h = sim->model.kd.h, cfl = sim->sc.cfl;
+    double dt = cfl * h / (sim->sc.sound_speed + sqrt(vmax2));
+    if (amax2 > 0.0) {
+        double dta = cfl * sqrt(h / sqrt(amax2));
+        if (dta < dt)
+            dt = dta;
+    }
+    return dt;
+}
+
+const scheme_ops scheme_wcsph = {
+    .name = "wcsph",
+    .id = SCHEME_WCSPH,
+    .continuity = 1,
+    .check_scene = wcsph_check_scene,
+    .kernels = wcsph_kernels,
+    .setup = wcsph_setup,
+    .lattice_density = wcsph_lattice_density,
+    .density_of_pressure = wcsph_density_of_pressure,
+    .eos = wcsph_eos,
+    .wall_pressure = wcsph_wall_pressure,
+    .volumes = wcsph_volumes,
+    .forces = wcsph_forces,
+    .continuity_kick = wcsph_continuity_kick,
+    .max_dt = wcsph_max_dt,
+};

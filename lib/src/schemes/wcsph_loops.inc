@@ -1,0 +1,238 @@
+/* wcsph_loops.inc: the weakly-compressible scheme's neighbour passes, per dimension
+ * (wcsph.c): the force pass, the Adami wall pressure and the continuity kick. */
+#include "physics/gather.inc"
+
+/* dW/dr / r of the scheme's kernel, by Wendland C2's division-free form when it is that. */
+static inline double NB(wc_dwdr_r)(const kernel_t *k, int wend, double wcg, double wih, double rr)
+{
+    return wend ? phys_wendland_dwdr_r(wcg, wih, rr) : kernel_dwdr(k, rr) / rr;
+}
+
+/* Acceleration, d rho/dt (continuity), XSPH, de/dt and the colour field, per particle over
+ * its neighbours (fluid and wall particles alike). Wall particles get the acceleration
+ * that cancels the body force, so every integrator leaves them at rest without a branch of
+ * its own; dynamic walls (Crespo et al. 2007) also get the continuity rate, Adami walls
+ * nothing (their density and pressure come from the fluid). */
+static void NB(wcsph_forces_cell)(const wcsph_force_ctx *ctx, const nbr_cell *cell, nbr_buf *b)
+{
+    const double *SPH_RESTRICT x = ctx->x, *SPH_RESTRICT v = ctx->v, *SPH_RESTRICT m = ctx->m;
+    const double *SPH_RESTRICT rho = ctx->rho, *SPH_RESTRICT vol = ctx->vol;
+    const double *SPH_RESTRICT pr = ctx->pr; /* p / rho^2 */
+    const uint8_t *SPH_RESTRICT wall = ctx->wall;
+    double *SPH_RESTRICT acc = ctx->acc, *SPH_RESTRICT drho = ctx->drho;
+    double *SPH_RESTRICT de = ctx->de, *SPH_RESTRICT xs = ctx->xs;
+    double *SPH_RESTRICT col = ctx->col, *SPH_RESTRICT nrm = ctx->nrm;
+    uint8_t *SPH_RESTRICT surf = ctx->surf;
+    const kernel_t k = ctx->k, kd = ctx->kd, kc = ctx->kc;
+    const double s2 = ctx->s2, dhc = ctx->dhc, hyd = ctx->hyd, ach = ctx->ach, h2 = ctx->h2;
+    const double thr = ctx->thr, wcg = ctx->wcg, wih = ctx->wih;
+    const int use_visc = ctx->use_visc, use_xsph = ctx->use_xsph, use_e = ctx->use_e;
+    const int use_surf = ctx->use_surf, cont = ctx->cont, dyn_walls = ctx->dyn_walls;
+    const int wend = ctx->wend;
+    double fe[DIM], fneg[DIM];
+    for (int q = 0; q < DIM; q++) {
+        fe[q] = ctx->fext[q];
+        fneg[q] = -ctx->fext[q];
+    }
+    const int use_mask = ctx->have_mask && cell->ncand <= NBR_MASK_BITS;
+    for (uint32_t i = cell->first; i < cell->end; i++) {
+        const int wi = wall ? wall[i] : 0;
+        if (wi) {
+            for (int q = 0; q < DIM; q++)
+                acc[(size_t)i * DIM + q] = fneg[q];
+            if (use_xsph)
+                for (int q = 0; q < DIM; q++)
+                    xs[(size_t)i * DIM + q] = 0.0;
+            if (use_e)
+                de[i] = 0.0;
+            if (use_surf) {
+                col[i] = 0.0;
+                surf[i] = 0;
+                for (int q = 0; q < DIM; q++)
+                    nrm[(size_t)i * DIM + q] = 0.0;
+            }
+            if (cont)
+                drho[i] = 0.0;
+            if (!dyn_walls)
+                continue;
+        }
+        const size_t n = NB(gather_pass)(x, i, cell, s2, ctx->nmask, use_mask, b);
+        const uint32_t *idx = b->idx;
+        const double *r2s = b->r2, *dxs = b->dx;
+        const double *vi = v + (size_t)i * DIM;
+        const double pri = pr[i], rhoi = rho[i];
+        double f[DIM] = {0}, sx[DIM] = {0}, nv[DIM] = {0};
+        double dr = 0.0, dei = 0.0, ci = use_surf ? vol[i] * kernel_w(&kc, 0.0) : 0.0;
+        for (size_t q = 0; q < n; q++) {
+            const uint32_t j = idx[q];
+            const double r2 = r2s[q];
+            if (r2 == 0.0)
+                continue; /* coincident particles: no direction for a gradient */
+            const double rr = sqrt(r2);
+            const double *dx = dxs + q * DIM, *vj = v + (size_t)j * DIM;
+            const double dwr = NB(wc_dwdr_r)(&k, wend, wcg, wih, rr);
+            double vdx = 0.0;
+            for (int a = 0; a < DIM; a++)
+                vdx += (vi[a] - vj[a]) * dx[a];
+            if (cont) {
+                dr += phys_continuity(m[j], vdx, dwr);
+                /* diffusion between fluid particles only: a wall's density is not the
+                 * fluid's to smooth */
+                if (dhc > 0.0 && !wi && !(wall && wall[j])) {
+                    double gdx = 0.0; /* g . (x_j - x_i) */
+                    for (int a = 0; a < DIM; a++)
+                        gdx -= fe[a] * dx[a];
+                    dr += phys_delta_diffusion(dhc, vol[j], rhoi, rho[j], hyd * gdx, dwr);
+                }
+            }
+            if (wi)
+                continue;
+            const double pij = use_visc ? phys_monaghan_pi(ach, h2, vdx, r2, rhoi, rho[j]) : 0.0;
+            const double fa = phys_wc_accel_factor(m[j], pri, pr[j], pij, dwr);
+            for (int a = 0; a < DIM; a++)
+                f[a] += fa * dx[a];
+            if (use_xsph) {
+                const double fx = phys_xsph_factor(vol[j], kernel_w(&kd, r2));
+                for (int a = 0; a < DIM; a++)
+                    sx[a] += fx * (vi[a] - vj[a]);
+            }
+            if (use_e)
+                dei += phys_wc_energy(m[j], pri, pr[j], pij, vdx, dwr);
+            if (use_surf) {
+                ci += vol[j] * kernel_w(&kc, r2);
+                const double dwc = kernel_dwdr(&kc, rr) / rr;
+                for (int a = 0; a < DIM; a++)
+                    nv[a] += vol[j] * dwc * dx[a];
+            }
+        }
+        if (cont)
+            drho[i] = dr;
+        if (wi)
+            continue;
+        for (int a = 0; a < DIM; a++)
+            acc[(size_t)i * DIM + a] = f[a];
+        if (use_xsph)
+            for (int a = 0; a < DIM; a++)
+                xs[(size_t)i * DIM + a] = sx[a];
+        if (use_e)
+            de[i] = dei;
+        if (use_surf)
+            phys_surface_finish(DIM, nv, ci, thr, col + i, nrm + (size_t)i * DIM, surf + i);
+    }
+}
+
+#define LOOP_NAME NB(wcsph_forces_loop)
+#define LOOP_CTX wcsph_force_ctx
+#define LOOP_CELL NB(wcsph_forces_cell)
+#include "physics/neighbour_loop.inc"
+
+/* Adami walls: p_w = (sum_f p_f W + (g - a_w) . sum_f rho_f (x_w - x_f) W) / sum_f W over the
+ * fluid neighbours f of each owned wall particle w (a_w = 0: walls are fixed), clamped at 0
+ * so that a wall never pulls the fluid; rho_w from the Tait EOS inverted. A wall with no
+ * fluid neighbour gets p = 0, rho = rho_0. */
+static void NB(wcsph_wall_cell)(const wcsph_wall_ctx *ctx, const nbr_cell *cell, nbr_buf *b)
+{
+    const double *SPH_RESTRICT x = ctx->x;
+    const uint8_t *SPH_RESTRICT wall = ctx->wall;
+    double *SPH_RESTRICT rho = ctx->rho, *SPH_RESTRICT p = ctx->p;
+    const kernel_t kd = ctx->kd;
+    const double s2 = kd.support2, b0 = ctx->tait_b, rho0 = ctx->rho0, gam = ctx->gamma;
+    double gv[DIM];
+    for (int q = 0; q < DIM; q++)
+        gv[q] = ctx->fext[q];
+    uint32_t nw = 0;
+    for (uint32_t i = cell->first; i < cell->end; i++)
+        nw += wall[i];
+    if (nw == 0)
+        return;
+    /* Most walls have no fluid within reach: one scan of the cell's candidates settles them
+     * all at p = 0, rho = rho_0 without a neighbour list each. */
+    uint32_t nf = 0;
+    for (int r = 0; r < cell->nr; r++)
+        for (uint32_t j = cell->rb[r]; j < cell->re[r]; j++)
+            nf += 1u - wall[j];
+    if (nf == 0) {
+        for (uint32_t i = cell->first; i < cell->end; i++)
+            if (wall[i]) {
+                p[i] = 0.0;
+                rho[i] = rho0;
+            }
+        return;
+    }
+    for (uint32_t i = cell->first; i < cell->end; i++) {
+        if (!wall[i])
+            continue;
+        const size_t n = NB(gather)(x, i, cell, s2, b);
+        double sw = 0.0, sp = 0.0, sr[DIM] = {0};
+        for (size_t q = 0; q < n; q++) {
+            const uint32_t j = b->idx[q];
+            if (wall[j])
+                continue;
+            const double w = kernel_w(&kd, b->r2[q]);
+            const double *dx = b->dx + q * DIM; /* x_w - x_f */
+            sw += w;
+            sp += p[j] * w;
+            for (int a = 0; a < DIM; a++)
+                sr[a] += rho[j] * dx[a] * w;
+        }
+        double pw = 0.0;
+        if (sw > 0.0) {
+            double gs = 0.0;
+            for (int a = 0; a < DIM; a++)
+                gs += gv[a] * sr[a];
+            pw = (sp + gs) / sw;
+        }
+        if (!(pw > 0.0))
+            pw = 0.0;
+        p[i] = pw;
+        rho[i] = phys_tait_density(b0, rho0, gam, pw);
+    }
+}
+
+#define LOOP_NAME NB(wcsph_wall_loop)
+#define LOOP_CTX wcsph_wall_ctx
+#define LOOP_CELL NB(wcsph_wall_cell)
+#include "physics/neighbour_loop.inc"
+
+/* The continuity equation's rate of change along the step's kick: for each owned particle
+ * sum_j m_j (A_i - A_j) . grad W_ij with A = a + body force (0 for walls, which stay at rest).
+ * The one-stage integrators add dt times this to the rate, which makes the density see the
+ * velocity after the kick, as the positions do: with the velocity before it, the density and
+ * velocity pair would be a forward-Euler sound wave, which grows at every step. */
+static void NB(wcsph_kick_cell)(const wcsph_kick_ctx *ctx, const nbr_cell *cell, nbr_buf *b)
+{
+    const double *SPH_RESTRICT x = ctx->x, *SPH_RESTRICT m = ctx->m;
+    const double *SPH_RESTRICT acc = ctx->acc;
+    const uint8_t *SPH_RESTRICT wall = ctx->wall;
+    double *SPH_RESTRICT out = ctx->out;
+    const kernel_t k = ctx->k;
+    const double s2 = ctx->s2, wcg = ctx->wcg, wih = ctx->wih;
+    const int adami = ctx->adami, wend = ctx->wend;
+    double fe[DIM];
+    for (int q = 0; q < DIM; q++)
+        fe[q] = ctx->fext[q];
+    for (uint32_t i = cell->first; i < cell->end; i++) {
+        out[i] = 0.0;
+        if (adami && wall && wall[i])
+            continue; /* its density comes from the fluid */
+        const size_t n = NB(gather)(x, i, cell, s2, b);
+        double ai[DIM], sum = 0.0;
+        for (int a = 0; a < DIM; a++)
+            ai[a] = acc[(size_t)i * DIM + a] + fe[a];
+        for (size_t q = 0; q < n; q++) {
+            const uint32_t j = b->idx[q];
+            const double rr = sqrt(b->r2[q]);
+            const double *dx = b->dx + q * DIM;
+            double adx = 0.0;
+            for (int a = 0; a < DIM; a++)
+                adx += (ai[a] - (acc[(size_t)j * DIM + a] + fe[a])) * dx[a];
+            sum += phys_continuity(m[j], adx, NB(wc_dwdr_r)(&k, wend, wcg, wih, rr));
+        }
+        out[i] = sum;
+    }
+}
+
+#define LOOP_NAME NB(wcsph_kick_loop)
+#define LOOP_CTX wcsph_kick_ctx
+#define LOOP_CELL NB(wcsph_kick_cell)
+#include "physics/neighbour_loop.inc"

@@ -1,0 +1,148 @@
+/* state: the simulation state behind the opaque sph_sim handle, grouped by the module that
+ * owns each part. A module writes only the part it owns; the others read it.
+ *
+ *   f, reg             particles/fields   the per-particle fields and their registry indices
+ *   grid               particles/cells    the neighbour grid and the (cell, id) order
+ *   dc                 particles/decomp   the slab decomposition and the halo
+ *   build              particles/build    ids and emitter counters
+ *   model              sim.c (at init)    what the scene runs: kernels, passes, body forces
+ *   scheme, scheme_data schemes/          the scheme's hooks and its own constants
+ *   integ, integ_data  integrators/       the integrator's hooks and its own state
+ *   clock              integrators/, sim  time, dt, step
+ *   stats, energy      step/energy        the step's energy book-keeping and checks
+ *   out                io/checkpoint      run options, output paths, series, energy log
+ *
+ * Invariants:
+ * - Per-particle data lives only in `reg`; the f.* members are registry indices, -1 when
+ *   the scene does not need the field.
+ * - model, scheme and integ are fixed at init from the scene: a pass the scene does not use
+ *   is never run and its fields are never allocated.
+ * - Every sum over particles (energies, statistics) goes through exact_sum, so logs are
+ *   bit-identical for any thread and rank count. */
+#ifndef SPH_STATE_H
+#define SPH_STATE_H
+
+#include "base/common.h"
+#include "io.h"
+#include "particles/cells.h"
+#include "particles/decomp.h"
+#include "particles/fields.h"
+#include "physics/kernels.h"
+#include "scene.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct scheme_ops scheme_ops;
+typedef struct integrator_ops integrator_ops;
+
+/* Stage timers (seconds, accumulated since init), for --timings and the benchmarks. */
+enum { SIM_T_SORT = 0, SIM_T_DENSITY, SIM_T_FORCES, SIM_T_INTEGRATE, SIM_T_WALLS, SIM_T_OBSERVE,
+       SIM_T_OUTPUT, SIM_T_COMM, SIM_T_COUNT };
+
+/* Registry indices of the fields every module may read (-1: not in this scene). */
+typedef struct particle_fields {
+    int pos, vel, mass, id, rho, p, acc;
+    int e, de;                   /* internal energy and its rate */
+    int colour, normal, surface; /* colour field (surface detection) */
+    int xsph;                    /* XSPH sum */
+    int vel_aux;   /* a second velocity the integrator carries (reflected by walls with v) */
+    int alpha;     /* the integrator's per-particle scale of the internal forces (stats) */
+    int nbr;       /* neighbours in the density sum, self included (diagnostic) */
+    int vol, pvol; /* m/rho and the scheme's pressure term, per rate evaluation */
+    int nmask;     /* density-pass neighbour bits reused by the later passes */
+    int wall;      /* 1 = wall particle (boundary particles), else 0 */
+    int drho;      /* continuity: d rho / dt */
+    int drho_kick; /* continuity, one-stage integrators: its rate along the kick */
+} particle_fields;
+
+/* What the scene runs, chosen once at init. */
+typedef struct sim_model {
+    int viscosity, xsph, internal_energy, surface;
+    int summation;  /* the density pass runs */
+    int continuity; /* rho is integrated from d rho/dt (f.drho) */
+    int walls;      /* wall particles exist (f.wall) */
+    int adami;      /* wall pressure extrapolated from the fluid */
+    int kick;       /* continuity with a one-stage integrator: the kick pass runs */
+    kernel_t kd, kp, kv, kc; /* density, pressure, viscosity, colour kernels */
+    double support;          /* largest support: twice the cell size */
+    int wall_layers;         /* layers of wall particles outside the walled faces */
+    size_t n_walls;          /* wall particles over all ranks */
+    double g;                /* |gravity| */
+    double zhat[3];          /* -gravity / |gravity| (0 when no gravity) */
+    double fext[3];          /* gravity + scheduled forces active this step */
+    double fsched[3];        /* scheduled forces only */
+    double mass0;            /* particle mass at fluid.spacing */
+} sim_model;
+
+typedef struct sim_clock {
+    double time, dt;
+    long step, first_step;
+} sim_clock;
+
+typedef struct sim_build {
+    int64_t next_id;
+    int64_t emitted[SCENE_MAX_ITEMS];
+} sim_build;
+
+typedef struct sim_step_stats {
+    double wall_loss;    /* J removed by walls this step */
+    double forced_work;  /* J added by scheduled forces this step */
+    size_t alpha_clamped;
+    double carry_left;   /* J */
+    double bound_excess; /* J by which infeasible particles exceeded their budget */
+    size_t infeasible;   /* particles with no alpha meeting their budget */
+} sim_step_stats;
+
+typedef struct sim_energy_ref {
+    double energy0;    /* kinetic + potential at the start of the run (step 0) */
+    double energy_ref; /* |total energy| the energy check compares against */
+} sim_energy_ref;
+
+typedef struct sim_outputs {
+    sph_run_options opt;
+    char out_dir[1024];
+    char xdmf_path[1200];
+    io_series series;
+    io_energy_log log;
+    long last_snapshot_step;
+    double next_output_time;
+    char *resolved; /* resolved scene with provenance comments (_used.yaml) */
+    char *plain;    /* the same without comments (stored in snapshots) */
+} sim_outputs;
+
+struct sph_sim {
+    sph_error err;
+    scene sc;
+    int scene_loaded, initialised;
+
+    fields_registry reg;
+    particle_fields f;
+    cells_grid grid;
+    decomp_state dc;
+    sim_build build;
+    sim_model model;
+    const scheme_ops *scheme;
+    void *scheme_data;
+    const integrator_ops *integ;
+    void *integ_data;
+    size_t n_global; /* particles over all ranks, at the last observation */
+    int pass_failed; /* a pass could not get scratch memory */
+    int mask_valid;  /* f.nmask holds this rates call's density neighbours */
+
+    sim_clock clock;
+    sim_step_stats stats;
+    sim_energy_ref eref;
+    sph_energy energy;
+    sim_outputs out;
+
+    double wall_start; /* seconds */
+    double wall_step;  /* seconds of the last step */
+    double timer[SIM_T_COUNT];
+};
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,191 @@
+/* energy: see energy.h. */
+#include "step/energy.h"
+
+#include <math.h>
+#include <stdio.h>
+
+#include "base/comm.h"
+#include "base/exact_sum.h"
+
+double energy_particle(const sph_sim *sim, size_t i, const double *v)
+{
+    const int dim = sim->sc.dim;
+    const double *x = (const double *)sim->reg.f[sim->f.pos].data + i * (size_t)dim;
+    const double m = ((const double *)sim->reg.f[sim->f.mass].data)[i];
+    double h = 0.0, vv = 0.0;
+    for (int k = 0; k < dim; k++) {
+        h += (x[k] - sim->sc.floor_point[k]) * sim->model.zhat[k];
+        vv += v[k] * v[k];
+    }
+    return m * sim->model.g * h + 0.5 * m * vv;
+}
+
+void energy_observe(sph_sim *sim)
+{
+    fields_registry *r = &sim->reg;
+    const size_t n = r->n;
+    const int dim = sim->sc.dim;
+    const double *v = fields_data(r, sim->f.vel), *x = fields_data(r, sim->f.pos);
+    const double *m = fields_data(r, sim->f.mass);
+    /* Wall particles are fixed: their energy is no part of the fluid's. */
+    const uint8_t *wall = sim->f.wall >= 0 ? fields_data(r, sim->f.wall) : NULL;
+    double *buf = r->scratch;
+    sph_energy *e = &sim->energy;
+#pragma omp parallel for schedule(static) if(n >= SPH_PAR_MIN)
+    for (size_t i = 0; i < n; i++) {
+        double vv = 0.0;
+        for (int k = 0; k < dim; k++)
+            vv += v[i * (size_t)dim + k] * v[i * (size_t)dim + k];
+        buf[i] = wall && wall[i] ? 0.0 : 0.5 * m[i] * vv;
+    }
+    e->kinetic = exact_sum(buf, n);
+#pragma omp parallel for schedule(static) if(n >= SPH_PAR_MIN)
+    for (size_t i = 0; i < n; i++) {
+        double h = 0.0;
+        for (int k = 0; k < dim; k++)
+            h += (x[i * (size_t)dim + k] - sim->sc.floor_point[k]) * sim->model.zhat[k];
+        buf[i] = wall && wall[i] ? 0.0 : m[i] * sim->model.g * h;
+    }
+    e->potential = exact_sum(buf, n);
+    e->internal = 0.0;
+    if (sim->f.e >= 0) {
+        const double *ie = fields_data(r, sim->f.e);
+#pragma omp parallel for schedule(static) if(n >= SPH_PAR_MIN)
+        for (size_t i = 0; i < n; i++)
+            buf[i] = m[i] * ie[i];
+        e->internal = exact_sum(buf, n);
+    }
+    e->total = e->kinetic + e->potential + e->internal;
+    sim->n_global = (size_t)comm_sum_l((int64_t)n);
+    e->wall_loss = sim->stats.wall_loss;
+    e->forced_work = sim->stats.forced_work;
+    e->carry_left = sim->stats.carry_left;
+    e->alpha_mean = 1.0;
+    e->alpha_min = 1.0;
+    e->alpha_clamped_fraction = 0.0;
+    if (sim->f.alpha >= 0 && sim->n_global > 0) {
+        const double *al = fields_data(r, sim->f.alpha);
+        double amin = 1.0;
+#pragma omp parallel for reduction(min : amin) schedule(static) if(n >= SPH_PAR_MIN)
+        for (size_t i = 0; i < n; i++)
+            amin = al[i] < amin ? al[i] : amin;
+        /* Walls hold alpha = 1 and take no part: the mean is over the fluid. */
+        const double ng = sim->n_global > sim->model.n_walls ? (double)(sim->n_global - sim->model.n_walls) : 1.0;
+        e->alpha_mean = (exact_sum(al, n) - (double)sim->model.n_walls) / ng;
+        e->alpha_min = comm_min_d(amin);
+        e->alpha_clamped_fraction = (double)comm_sum_l((int64_t)sim->stats.alpha_clamped) / ng;
+    }
+}
+
+/* Failure detection (checks.*): non-finite state, particles outside the domain, densities
+ * outside the scene's band. Stops with the step, the particle and the check named. */
+static sph_status particle_failure(sph_sim *sim, size_t i, const char *what)
+{
+    const int dim = sim->sc.dim;
+    const double *x = (const double *)fields_data(&sim->reg, sim->f.pos) + i * (size_t)dim;
+    const double *v = (const double *)fields_data(&sim->reg, sim->f.vel) + i * (size_t)dim;
+    const double rho = ((const double *)fields_data(&sim->reg, sim->f.rho))[i];
+    const long long id = (long long)((const int64_t *)fields_data(&sim->reg, sim->f.id))[i];
+    return err_set(&sim->err, SPH_ERR_RUNTIME,
+                   "step %ld (t = %.6g s): particle id %lld: %s; position (%g, %g, %g) m, "
+                   "velocity (%g, %g, %g) m/s, density %g kg/m^3",
+                   sim->clock.step, sim->clock.time, id, what, x[0], x[1], dim == 3 ? x[2] : 0.0, v[0], v[1],
+                   dim == 3 ? v[2] : 0.0, rho);
+}
+
+sph_status energy_check_state(sph_sim *sim)
+{
+    fields_registry *r = &sim->reg;
+    const size_t n = r->n;
+    const int dim = sim->sc.dim;
+    const scene *sc = &sim->sc;
+    const double *x = fields_data(r, sim->f.pos), *v = fields_data(r, sim->f.vel);
+    const double *rho = fields_data(r, sim->f.rho);
+    size_t bad_nan = n, bad_dom = n, bad_rho = n;
+    const double slack = sim->model.support;
+    const int dom = sc->check_domain;
+    const double rmin = sc->check_density_min, rmax = sc->check_density_max;
+    const uint8_t *wall = sim->f.wall >= 0 ? fields_data(r, sim->f.wall) : NULL;
+#pragma omp parallel for reduction(min : bad_nan, bad_dom, bad_rho) schedule(static) if(n >= SPH_PAR_MIN)
+    for (size_t i = 0; i < n; i++) {
+        int finite = 1, outside = 0;
+        const int fluid = !(wall && wall[i]); /* walls lie outside the domain, at rest */
+        for (int k = 0; k < dim; k++) {
+            double xi = x[i * (size_t)dim + k], vi = v[i * (size_t)dim + k];
+            finite &= isfinite(xi) && isfinite(vi);
+            int open_hi = sc->box_open_top && sim->model.zhat[k] > 0.5;
+            int open_lo = sc->box_open_top && sim->model.zhat[k] < -0.5;
+            /* An open face lets splashes out, but not without end: a particle ten times the
+             * domain's extent beyond it has left for good (a blow-up upward). */
+            const double ext = 10.0 * (sc->domain.hi[k] - sc->domain.lo[k]);
+            const double slo = open_lo ? ext : slack, shi = open_hi ? ext : slack;
+            if (xi < sc->domain.lo[k] - slo || xi > sc->domain.hi[k] + shi)
+                outside = 1;
+        }
+        if (!finite && i < bad_nan)
+            bad_nan = i;
+        if (dom && fluid && outside && i < bad_dom)
+            bad_dom = i;
+        if (((fluid && ((rmin > 0 && rho[i] < rmin) || (rmax > 0 && rho[i] > rmax))) ||
+             !isfinite(rho[i])) &&
+            i < bad_rho)
+            bad_rho = i;
+    }
+    if (bad_nan < n)
+        return particle_failure(sim, bad_nan, "check non-finite: position or velocity is not "
+                                              "finite (blow-up)");
+    if (bad_dom < n)
+        return particle_failure(sim, bad_dom, "check domain: left the domain by more than one "
+                                              "kernel support");
+    if (bad_rho < n) {
+        char what[160];
+        snprintf(what, sizeof what, "check density: outside the band [%g, %g] kg/m^3 "
+                 "(checks.density_min/max)", rmin, rmax > 0 ? rmax : INFINITY);
+        return particle_failure(sim, bad_rho, what);
+    }
+    return SPH_OK;
+}
+
+/* checks.energy_factor, after the energies of the step are summed. */
+sph_status energy_check_total(sph_sim *sim)
+{
+    const double f = sim->sc.check_energy_factor;
+    const double e = sim->energy.total;
+    const int finite = isfinite(e);
+    if (finite && !(f > 0))
+        return SPH_OK;
+    if (finite && sim->eref.energy_ref == 0.0)
+        sim->eref.energy_ref = fabs(e);
+    if (finite && (sim->eref.energy_ref == 0.0 || e <= f * sim->eref.energy_ref))
+        return SPH_OK;
+    /* Name the particle with the largest mechanical energy: the likeliest culprit. */
+    const size_t n = sim->reg.n;
+    const double *v = fields_data(&sim->reg, sim->f.vel);
+    size_t worst = 0;
+    double emax = -INFINITY;
+    for (size_t i = 0; i < n; i++) {
+        double ei = energy_particle(sim, i, v + i * (size_t)sim->sc.dim);
+        if (ei > emax || !isfinite(ei)) {
+            emax = ei;
+            worst = i;
+            if (!isfinite(ei))
+                break;
+        }
+    }
+    /* Across ranks: the lowest rank holding the global maximum names its particle. */
+    double gmax = comm_max_d(isfinite(emax) ? emax : INFINITY);
+    int holder = (emax == gmax || !isfinite(emax)) ? sim->dc.rank : sim->dc.nranks;
+    holder = (int)comm_min_d((double)holder);
+    if (holder != sim->dc.rank)
+        return err_set(&sim->err, SPH_ERR_RUNTIME, "energy check failed on another rank");
+    char what[200];
+    if (!finite)
+        snprintf(what, sizeof what, "check non-finite: the total energy is %g (blow-up); this "
+                 "particle holds the most, %g J", e, emax);
+    else
+        snprintf(what, sizeof what, "check energy: total energy %.6g J exceeds %g times its "
+                 "start %.6g J (checks.energy_factor); this particle holds the most, %.6g J",
+                 e, f, sim->eref.energy_ref, emax);
+    return particle_failure(sim, worst, what);
+}
+

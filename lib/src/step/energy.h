@@ -1,0 +1,32 @@
+/* energy: the energy book-keeping of a step and the failure checks.
+ *
+ * Invariants:
+ * - Wall particles are fixed: their energy is no part of the fluid's, and they take no part
+ *   in the domain and density checks.
+ * - Every sum goes through exact_sum, so the energies are bit-identical for any thread or
+ *   rank count, and every rank reaches the same verdict.
+ * - A failed check names the step, the particle (its id, position, velocity, density) and
+ *   the check (checks.* keys). */
+#ifndef SPH_ENERGY_H
+#define SPH_ENERGY_H
+
+#include "state.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Mechanical energy of particle i with velocity v: m g h + 1/2 m |v|^2, the height along
+ * -gravity from energy.floor_point. */
+double energy_particle(const sph_sim *sim, size_t i, const double *v);
+/* sim->energy from the state and the step's stats; sim->n_global. Collective. */
+void energy_observe(sph_sim *sim);
+/* checks.*: non-finite state, particles outside the domain, densities outside the band. */
+sph_status energy_check_state(sph_sim *sim);
+/* checks.energy_factor, after energy_observe. */
+sph_status energy_check_total(sph_sim *sim);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

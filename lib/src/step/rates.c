@@ -1,0 +1,132 @@
+/* rates: see rates.h. */
+#include "step/rates.h"
+
+#include "base/comm.h"
+#include "physics/density.h"
+#include "schemes/scheme.h"
+
+/* Sort + bin, then (with several ranks) migration, load balance and the halo. */
+static sph_status prepare(sph_sim *sim)
+{
+    fields_registry *r = &sim->reg;
+    decomp_state *dc = &sim->dc;
+    double t0 = now_seconds();
+    sph_status st = SPH_OK;
+    if (dc->nranks > 1) {
+        long every = sim->sc.balance_interval;
+        if (every > 0 && sim->clock.step % every == 0 && dc->balanced_step != sim->clock.step) {
+            dc->balanced_step = sim->clock.step;
+            st = decomp_balance(dc);
+        }
+        if (st == SPH_OK)
+            st = decomp_migrate(dc);
+        if (st != SPH_OK)
+            return st;
+    }
+    double t1 = now_seconds();
+    if (!cells_sort(&sim->grid, fields_data(r, sim->f.pos), fields_data(r, sim->f.id), r->n))
+        st = err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory sorting %zu particles", r->n);
+    st = comm_agree(st, &sim->err);
+    if (st != SPH_OK)
+        return st;
+    fields_permute(r, sim->grid.perm, FIELD_SORT);
+    double t2 = now_seconds();
+    if ((st = decomp_halo_build(dc)) != SPH_OK)
+        return st;
+    if (dc->halo_lo + dc->halo_hi > 0) {
+        /* The array is [halo | owned | halo], already in (cell, id) order: this only bins,
+         * and the permutation it finds is the identity, which needs no copy. */
+        if (!cells_sort(&sim->grid, fields_data(r, sim->f.pos), fields_data(r, sim->f.id), r->n))
+            st = err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory sorting %zu particles", r->n);
+        else {
+            size_t i = 0;
+            while (i < r->n && sim->grid.perm[i] == i)
+                i++;
+            if (i < r->n)
+                fields_permute(r, sim->grid.perm, FIELD_SORT);
+        }
+    }
+    /* Outside the branch: a rank without halo particles takes part in the verdict too. */
+    if ((st = comm_agree(st, &sim->err)) != SPH_OK)
+        return st;
+    double t3 = now_seconds();
+    sim->timer[SIM_T_SORT] += t2 - t1;
+    sim->timer[SIM_T_COMM] += (t1 - t0) + (t3 - t2);
+    return SPH_OK;
+}
+
+/* Every rank's verdict on the neighbour passes just run (one could lack scratch memory). */
+static sph_status agree_passes(sph_sim *sim)
+{
+    return comm_agree(sim->pass_failed ? err_set(&sim->err, SPH_ERR_RUNTIME,
+                                                 "out of memory for neighbour lists")
+                                       : SPH_OK,
+                      &sim->err);
+}
+
+/* Density and pressure of the owned particles, and their halo copies refreshed. */
+static sph_status density_stage(sph_sim *sim)
+{
+    sph_status st = prepare(sim);
+    if (st != SPH_OK)
+        return st;
+    double t1 = now_seconds();
+    sim->mask_valid = 0;
+    if (sim->model.summation)
+        density_summation(sim);
+    sim->scheme->eos(sim);
+    double t2 = now_seconds();
+    sim->timer[SIM_T_DENSITY] += t2 - t1;
+    st = agree_passes(sim);
+    if (st != SPH_OK)
+        return st;
+    const int refresh[2] = {sim->f.rho, sim->f.p};
+    st = decomp_halo_refresh(&sim->dc, refresh, 2);
+    sim->timer[SIM_T_COMM] += now_seconds() - t2;
+    if (st == SPH_OK && sim->model.adami && sim->scheme->wall_pressure) {
+        /* The walls read the fluid's pressure, halo copies included, so they come after the
+         * refresh, and their own copies need one more. */
+        double t3 = now_seconds();
+        sim->scheme->wall_pressure(sim);
+        double t4 = now_seconds();
+        sim->timer[SIM_T_DENSITY] += t4 - t3;
+        st = agree_passes(sim);
+        if (st == SPH_OK)
+            st = decomp_halo_refresh(&sim->dc, refresh, 2);
+        sim->timer[SIM_T_COMM] += now_seconds() - t4;
+    }
+    return st;
+}
+
+sph_status rates_density_only(sph_sim *sim)
+{
+    sph_status st = density_stage(sim);
+    decomp_halo_strip(&sim->dc);
+    return st;
+}
+
+sph_status rates_compute(sph_sim *sim)
+{
+    sph_status st = density_stage(sim);
+    if (st == SPH_OK) {
+        double t0 = now_seconds();
+        sim->scheme->volumes(sim);
+        sim->scheme->forces(sim);
+        sim->timer[SIM_T_FORCES] += now_seconds() - t0;
+        st = agree_passes(sim);
+        if (st == SPH_OK && sim->model.kick && sim->scheme->continuity_kick) {
+            double t1 = now_seconds();
+            const int refresh[1] = {sim->f.acc};
+            st = decomp_halo_refresh(&sim->dc, refresh, 1);
+            double t2 = now_seconds();
+            sim->timer[SIM_T_COMM] += t2 - t1;
+            if (st == SPH_OK) {
+                sim->scheme->continuity_kick(sim);
+                sim->timer[SIM_T_FORCES] += now_seconds() - t2;
+                st = agree_passes(sim);
+            }
+        }
+    }
+    decomp_halo_strip(&sim->dc);
+    return st;
+}

@@ -1,0 +1,34 @@
+/* rates: one rate evaluation at the current state, the algorithm the integrators call:
+ *
+ *   sort + bin (and, with ranks: load balance, migration, halo)
+ *   density   summation pass (when the density is summed), the scheme's EOS
+ *             halo refresh of rho and p; the scheme's wall pressure and its refresh
+ *   forces    the scheme's volumes and force pass (acceleration, and as the scene asks:
+ *             d rho/dt, de/dt, XSPH, colour field)
+ *   kick      continuity with a one-stage integrator: halo refresh of the acceleration,
+ *             the scheme's continuity kick
+ *   strip     halo copies dropped: the integrator sees the owned particles only
+ *
+ * Invariants:
+ * - Sorting permutes every FIELD_SORT field, so integrator scratch flagged SORT follows the
+ *   particles.
+ * - Every rank calls every stage (the stages hold collectives) and every rank returns the
+ *   same status. */
+#ifndef SPH_RATES_H
+#define SPH_RATES_H
+
+#include "state.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The rates above at the current positions and velocities. */
+sph_status rates_compute(sph_sim *sim);
+/* Density and pressure only (snapshots, init), after a sort. */
+sph_status rates_density_only(sph_sim *sim);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
