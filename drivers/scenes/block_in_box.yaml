@@ -1,4 +1,4 @@
-# The seed's reference run (METHOD.md, "The seed's experiments", seed 3.4.5, Fig. 3.4): a
+# The seed's reference run (docs/METHOD.md, "The seed's experiments", seed 3.4.5, Fig. 3.4): a
 # 20 x 20 block of 400 particles falls in a square box of width w = 1.2; rho_0 = 0 (pure
 # repulsion, p = k rho), m = 1.125, mu = 1, XSPH eps = 0.4, walls keep 1 % of the normal
 # velocity, dt = 4e-3, energy-bounded two-step Euler (3.4). Claim to test: with these
@@ -27,7 +27,7 @@ fluid:
       hi: [0.9, 1.1]
 kernel:
   # h = 2 * 0.03 = 0.06 m, from the spacing: the seed's printed h = 3.2e-3 cannot hold 400
-  # particles in this box with neighbours and is read as a typo (METHOD.md).
+  # particles in this box with neighbours and is read as a typo (docs/METHOD.md).
   h_factor: 2
 physics:
   gravity: [0, -9.81]

@@ -28,7 +28,7 @@ fluid:
       hi: [0.9, 1.1]
 kernel:
   # h = 2 * 0.03 = 0.06 m, from the spacing: the seed's printed h = 3.2e-3 cannot hold 400
-  # particles in this box with neighbours and is read as a typo (METHOD.md).
+  # particles in this box with neighbours and is read as a typo (docs/METHOD.md).
   h_factor: 2
 physics:
   gravity: [0, -9.81]

@@ -1,4 +1,4 @@
-# A block dropped into a pool (METHOD.md, "The seed's experiments": "a block dropped into a
+# A block dropped into a pool (docs/METHOD.md, "The seed's experiments": "a block dropped into a
 # pool"), 2D: a layer 0.2 m deep covers the floor of a 1 m x 1 m box and a 0.2 m square
 # block falls 0.3 m into it. Methods: poly6 density, spiky pressure, viscosity kernel
 # (4.1.1), p = k (rho - rho_0) (4.7), XSPH (2.18), semi-implicit Euler (4.16, 4.17).

@@ -1,9 +1,9 @@
-# Fluid poured into a cup (METHOD.md, "The seed's experiments": "fluid in a cup"), 2D: two
+# Fluid poured into a cup (docs/METHOD.md, "The seed's experiments": "fluid in a cup"), 2D: two
 # slanted wall planes make a trapezoid cup 0.3 m wide at the bottom (the domain floor) that
 # widens by 0.5 m per metre of height on each side; a 0.4 m x 0.3 m block falls into it
 # and settles about 0.27 m deep. Planes keep the fluid on the side their normal points to
 # and use the collision response of (4.12); normals are normalised on load.
-# 20 x 15 = 300 particles. Methods as in block_into_pool.yaml (METHOD.md 4.1.1, 4.7, 4.16).
+# 20 x 15 = 300 particles. Methods as in block_into_pool.yaml (docs/METHOD.md 4.1.1, 4.7, 4.16).
 scene:
   name: cup
   dimension: 2

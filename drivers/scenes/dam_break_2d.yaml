@@ -1,7 +1,7 @@
 # 2D dam break, Martin & Moyce (1952) n^2 = 2: a column a = 0.05715 m (2.25 in) wide and
 # 2a = 0.1143 m high released into a dry channel 0.6 m long (refdata/README.md: front
 # Z = x/a against T = t sqrt(2 g / a), residual height H = h/(2a) against tau = t sqrt(g/a)).
-# Methods as in dam_break_3d.yaml (METHOD.md 4.1.1, 4.7, 2.18, 4.16, 4.12).
+# Methods as in dam_break_3d.yaml (docs/METHOD.md 4.1.1, 4.7, 2.18, 4.16, 4.12).
 # spacing 0.00143 m (a/40 rounded down): 39 x 79 = 3081 particles.
 scene:
   name: dam_break_2d

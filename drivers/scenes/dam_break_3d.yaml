@@ -1,8 +1,8 @@
 # 3D dam break: the built-in default scene (`sph run` with no file).
 # A water column of width a = 0.3 m and height 2a = 0.6 m (Martin & Moyce's n^2 = 2 case,
-# see /work/shared/refdata/README.md: front Z = x/a against T = t sqrt(2 g / a)) collapses
+# see bench/validation/refdata/README.md: front Z = x/a against T = t sqrt(2 g / a)) collapses
 # into a dry channel 1.6 m long. x runs along the channel, y across it, z up; gravity -z.
-# Methods (METHOD.md): density by summation with poly6, pressure p = k (rho - rho_0) (4.7)
+# Methods (docs/METHOD.md): density by summation with poly6, pressure p = k (rho - rho_0) (4.7)
 # with the spiky gradient, viscosity with the viscosity-kernel laplacian (4.1.1), XSPH (2.18),
 # semi-implicit Euler (4.16, 4.17), put-back walls with restitution lambda (4.12).
 # 21 x 28 x 42 = 24696 particles; about a minute on 2 cores.

@@ -1,5 +1,5 @@
 # 3D dam break at a finer lattice for the throughput benchmark (bench/): the geometry and
-# methods of dam_break_3d.yaml (Martin & Moyce n^2 = 2 column, METHOD.md 4.1.1, 4.7, 4.16),
+# methods of dam_break_3d.yaml (Martin & Moyce n^2 = 2 column, docs/METHOD.md 4.1.1, 4.7, 4.16),
 # spacing 0.008 m, so the column holds about 37 x 50 x 75 = 139 000 particles.
 # The run is short: a benchmark measures particle-steps per second, not the flow.
 scene:

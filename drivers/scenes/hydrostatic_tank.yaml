@@ -1,6 +1,6 @@
 # 2D hydrostatic tank (refdata/README.md, after Adami et al. 2012): a tank 2 x 1 with water
 # at rest to depth H = 0.9, g = 1, rho_0 = 1000, spacing 0.02; the exact pressure is
-# p = rho_0 g (H - z). Run with the graphics scheme (METHOD.md 4.1.1, 4.7, 4.16, 4.12):
+# p = rho_0 g (H - z). Run with the graphics scheme (docs/METHOD.md 4.1.1, 4.7, 4.16, 4.12):
 # summation density with the Müller kernels, p = k (rho - rho_0), walls by geometric
 # collision only (no boundary particles), so particles within a support of a wall or the
 # surface read a low density. bench/validation/hydrostatic.py compares the settled profile.

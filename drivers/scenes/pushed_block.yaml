@@ -1,8 +1,8 @@
-# A block pushed sideways (METHOD.md, "The seed's experiments": "a block pushed sideways by
+# A block pushed sideways (docs/METHOD.md, "The seed's experiments": "a block pushed sideways by
 # a horizontal force"), 2D: a 0.3 m square block rests on the floor at the left of a
 # 1.5 m long box; from t = 0.3 s to 0.8 s a horizontal body acceleration of 6 m/s^2 is added
 # to gravity (physics.forces), pushing it to the right, where it runs into the far wall.
-# 15 x 15 = 225 particles. Methods as in block_into_pool.yaml (METHOD.md 4.1.1, 4.7, 4.16).
+# 15 x 15 = 225 particles. Methods as in block_into_pool.yaml (docs/METHOD.md 4.1.1, 4.7, 4.16).
 scene:
   name: pushed_block
   dimension: 2

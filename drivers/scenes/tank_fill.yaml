@@ -1,8 +1,8 @@
-# A tank filled by a source of particles (METHOD.md, "The seed's experiments": "a tank
+# A tank filled by a source of particles (docs/METHOD.md, "The seed's experiments": "a tank
 # filled by a source"), 2D: an emitter near the top left of an empty 0.6 m x 0.6 m tank
 # releases particles moving right at 0.5 m/s, 300 per second for 1.5 s (450 particles,
 # about 0.18 m^2 of water, a layer 0.3 m deep), then the water settles.
-# Methods as in block_into_pool.yaml (METHOD.md 4.1.1, 4.7, 2.18, 4.16).
+# Methods as in block_into_pool.yaml (docs/METHOD.md 4.1.1, 4.7, 2.18, 4.16).
 scene:
   name: tank_fill
   dimension: 2

@@ -1,8 +1,8 @@
-# A very viscous ("chocolate") block (METHOD.md, "The seed's experiments"; the seed's
+# A very viscous ("chocolate") block (docs/METHOD.md, "The seed's experiments"; the seed's
 # Fig. 4.7 shows a viscous mass falling on a table), 2D: a 0.2 m x 0.3 m block with
 # mu = 20 Pa s (melted chocolate is of that order) drops 0.25 m and spreads slowly. The
 # internal energy (4.8, 4.9) is on: the viscous dissipation shows up as heating.
-# 20 x 30 = 600 particles. Methods as in block_into_pool.yaml (METHOD.md 4.1.1, 4.7, 4.16).
+# 20 x 30 = 600 particles. Methods as in block_into_pool.yaml (docs/METHOD.md 4.1.1, 4.7, 4.16).
 scene:
   name: viscous_block
   dimension: 2
