@@ -14,7 +14,10 @@
 #include <vector>
 
 #include "fields.h"
-#include "io.h"
+#include "io/energy_log.h"
+#include "io/files.h"
+#include "io/snapshot.h"
+#include "io/xdmf.h"
 #include "test_util.h"
 
 namespace {

@@ -1,38 +1,15 @@
-/* io: HDF5 snapshots, the XDMF time series over them, and the per-step energy CSV.
- *
- * Job: turn the field registry and a little metadata into one self-describing HDF5 file per
- * output time, read such a file back for a restart, keep <name>.xdmf listing every snapshot
- * for ParaView, and keep <name>_energy.csv one line per step.
- *
- * Invariants:
- * - Every file is written under "<final>.tmp", closed, fsync'ed and then rename(2)d onto its
- *   final name; on any failure the temporary is removed, so neither a torn nor a stray file
- *   is left behind.
- * - The snapshot writer iterates the registry (fields flagged OUTPUT or RESTART); it keeps no
- *   list of its own. The reader checks every RESTART field (presence, type, shape) before it
- *   touches the registry.
- * - HDF5's automatic error printing is switched off for the duration of each call here and
- *   restored afterwards (the caller's handler is saved on the stack, not in a global); every
- *   failure message names the HDF5 call and the file: "HDF5 H5Fcreate failed on X: ...".
- * - The XDMF text is generated from the io_series only (no reading back or patching of a
- *   previous xdmf), with relative paths, so a directory of outputs can be moved as a whole.
- * - No exit, no abort, no global mutable state. */
-#include "io.h"
+/* snapshot: see snapshot.h. */
+#include "io/snapshot.h"
 
-#include <dirent.h>
-#include <errno.h>
-#include <fcntl.h>
-#include <hdf5.h>
 #include <inttypes.h>
-#include <stdarg.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include "base/comm.h"
-
-#define IO_PATH_MAX 1280
+#include "base/strbuf.h"
+#include "io/files.h"
+#include "io/h5util.h"
 
 /* Root attributes with a fixed meaning; everything else at the root is an io_attr. */
 static const char *const fixed_attrs[] = {"time",       "step",       "dt",      "dimension",
@@ -46,14 +23,7 @@ static int is_fixed_attr(const char *name)
     return 0;
 }
 
-/* ---------------------------------------------------------------- small helpers */
-
-typedef struct h5_quiet {
-    H5E_auto2_t fn;
-    void *data;
-} h5_quiet;
-
-static void quiet_begin(h5_quiet *q)
+void io_h5_quiet_begin(io_h5_quiet *q)
 {
     q->fn = NULL;
     q->data = NULL;
@@ -61,7 +31,7 @@ static void quiet_begin(h5_quiet *q)
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
 }
 
-static void quiet_end(const h5_quiet *q) { H5Eset_auto2(H5E_DEFAULT, q->fn, q->data); }
+void io_h5_quiet_end(const io_h5_quiet *q) { H5Eset_auto2(H5E_DEFAULT, q->fn, q->data); }
 
 /* The innermost description on the HDF5 error stack: usually the most specific one
  * ("unable to open file: name = ..., errno = 2, ..."). */
@@ -86,134 +56,7 @@ static sph_status h5_fail(sph_error *err, sph_status code, const char *call, con
                    detail);
 }
 
-static int join_path(char *out, size_t cap, const char *dir, const char *file)
-{
-    int k = (dir && dir[0]) ? snprintf(out, cap, "%s/%s", dir, file) : snprintf(out, cap, "%s", file);
-    return k >= 0 && (size_t)k < cap;
-}
-
-static int tmp_name(char *out, size_t cap, const char *path)
-{
-    int k = snprintf(out, cap, "%s.tmp", path);
-    return k >= 0 && (size_t)k < cap;
-}
-
-/* Flush a closed file's data to stable storage before the rename makes it visible. */
-static int fsync_path(const char *path)
-{
-    int fd = open(path, O_RDONLY);
-    if (fd < 0)
-        return -1;
-    int rc = fsync(fd);
-    close(fd);
-    return rc;
-}
-
-/* Persist the rename itself; failure is harmless (some file systems refuse), so ignored. */
-static void fsync_dir_of(const char *path)
-{
-    char dir[IO_PATH_MAX];
-    snprintf(dir, sizeof dir, "%s", path);
-    char *slash = strrchr(dir, '/');
-    if (slash == dir)
-        slash[1] = '\0';
-    else if (slash)
-        *slash = '\0';
-    else
-        snprintf(dir, sizeof dir, ".");
-    int fd = open(dir, O_RDONLY);
-    if (fd >= 0) {
-        (void)fsync(fd);
-        close(fd);
-    }
-}
-
-static sph_status commit_tmp(const char *tmp, const char *path, sph_error *err)
-{
-    if (fsync_path(tmp) != 0) {
-        int e = errno;
-        remove(tmp);
-        return err_set(err, SPH_ERR_RUNTIME, "cannot sync %s: %s", tmp, strerror(e));
-    }
-    if (rename(tmp, path) != 0) {
-        int e = errno;
-        remove(tmp);
-        return err_set(err, SPH_ERR_RUNTIME, "cannot rename %s to %s: %s", tmp, path, strerror(e));
-    }
-    fsync_dir_of(path);
-    return SPH_OK;
-}
-
-/* A growing text buffer; a failed allocation sticks (checked once at the end). */
-typedef struct strbuf {
-    char *p;
-    size_t len, cap;
-    int failed;
-} strbuf;
-
-static void sb_reserve(strbuf *b, size_t extra)
-{
-    if (b->failed)
-        return;
-    if (extra > SIZE_MAX - b->len - 1) {
-        b->failed = 1;
-        return;
-    }
-    size_t need = b->len + extra + 1;
-    if (need <= b->cap)
-        return;
-    size_t cap = b->cap ? b->cap : 4096;
-    while (cap < need)
-        cap = cap > SIZE_MAX / 2 ? need : cap * 2;
-    char *p = realloc(b->p, cap);
-    if (!p) {
-        b->failed = 1;
-        return;
-    }
-    b->p = p;
-    b->cap = cap;
-}
-
-#ifdef __GNUC__
-__attribute__((format(printf, 2, 3)))
-#endif
-static void sb_printf(strbuf *b, const char *fmt, ...)
-{
-    if (b->failed)
-        return;
-    va_list ap;
-    va_start(ap, fmt);
-    int k = vsnprintf(NULL, 0, fmt, ap);
-    va_end(ap);
-    if (k < 0) {
-        b->failed = 1;
-        return;
-    }
-    sb_reserve(b, (size_t)k);
-    if (b->failed)
-        return;
-    va_start(ap, fmt);
-    vsnprintf(b->p + b->len, (size_t)k + 1, fmt, ap);
-    va_end(ap);
-    b->len += (size_t)k;
-}
-
-static void sb_xml(strbuf *b, const char *s)
-{
-    for (; *s; s++) {
-        switch (*s) {
-        case '&': sb_printf(b, "&amp;"); break;
-        case '<': sb_printf(b, "&lt;"); break;
-        case '>': sb_printf(b, "&gt;"); break;
-        case '"': sb_printf(b, "&quot;"); break;
-        case '\'': sb_printf(b, "&apos;"); break;
-        default: sb_printf(b, "%c", *s);
-        }
-    }
-}
-
-/* Shortest %g text that reads back to the same double (times in the xdmf stay readable). */
-static void fmt_double(char *out, size_t cap, double x)
+void io_fmt_double(char *out, size_t cap, double x)
 {
     for (int prec = 15; prec <= 17; prec++) {
         snprintf(out, cap, "%.*g", prec, x);
@@ -221,8 +64,6 @@ static void fmt_double(char *out, size_t cap, double x)
             return;
     }
 }
-
-/* ---------------------------------------------------------------- io_meta */
 
 static io_attr *meta_slot(io_meta *m, const char *name)
 {
@@ -239,36 +80,36 @@ static io_attr *meta_slot(io_meta *m, const char *name)
 
 static int clamp_count(int count) { return count < 1 ? 1 : count > 16 ? 16 : count; }
 
-void io_meta_put_d(io_meta *m, const char *name, const double *v, int count)
+/* The slot for `name` set to `kind` with the clamped count; NULL when io_meta is full. */
+static io_attr *meta_put(io_meta *m, const char *name, int kind, int count)
 {
     io_attr *a = meta_slot(m, name);
-    if (!a)
-        return;
-    a->is_int = IO_ATTR_DOUBLE;
-    a->count = clamp_count(count);
-    for (int i = 0; i < a->count; i++)
+    if (a) {
+        a->is_int = kind;
+        a->count = clamp_count(count);
+    }
+    return a;
+}
+
+void io_meta_put_d(io_meta *m, const char *name, const double *v, int count)
+{
+    io_attr *a = meta_put(m, name, IO_ATTR_DOUBLE, count);
+    for (int i = 0; a && i < a->count; i++)
         a->d[i] = v[i];
 }
 
 void io_meta_put_l(io_meta *m, const char *name, const int64_t *v, int count)
 {
-    io_attr *a = meta_slot(m, name);
-    if (!a)
-        return;
-    a->is_int = IO_ATTR_INT;
-    a->count = clamp_count(count);
-    for (int i = 0; i < a->count; i++)
+    io_attr *a = meta_put(m, name, IO_ATTR_INT, count);
+    for (int i = 0; a && i < a->count; i++)
         a->l[i] = v[i];
 }
 
 void io_meta_put_s(io_meta *m, const char *name, const char *value)
 {
-    io_attr *a = meta_slot(m, name);
-    if (!a)
-        return;
-    a->is_int = IO_ATTR_STRING;
-    a->count = 1;
-    snprintf(a->s, sizeof a->s, "%s", value ? value : "");
+    io_attr *a = meta_put(m, name, IO_ATTR_STRING, 1);
+    if (a)
+        snprintf(a->s, sizeof a->s, "%s", value ? value : "");
 }
 
 const io_attr *io_meta_get(const io_meta *m, const char *name)
@@ -278,8 +119,6 @@ const io_attr *io_meta_get(const io_meta *m, const char *name)
             return &m->attrs[i];
     return NULL;
 }
-
-/* ---------------------------------------------------------------- HDF5 helpers */
 
 static hid_t file_type_of(fields_type t)
 {
@@ -359,35 +198,68 @@ static const char *put_num_attr(hid_t loc, const char *name, hid_t ftype, hid_t 
     return failed;
 }
 
-/* Reads a one-value numeric attribute (any numeric file type, converted). 1 if read. */
-static int get_num_attr(hid_t loc, const char *name, hid_t mtype, void *out)
+static void get_type_space(io_h5_obj *o)
 {
-    if (H5Aexists(loc, name) <= 0)
+    o->t = o->is_attr ? H5Aget_type(o->id) : H5Dget_type(o->id);
+    o->sp = o->is_attr ? H5Aget_space(o->id) : H5Dget_space(o->id);
+}
+
+int io_h5_open_dataset(io_h5_obj *o, hid_t g, const char *name)
+{
+    o->is_attr = 0;
+    if ((o->id = H5Dopen2(g, name, H5P_DEFAULT)) < 0)
         return 0;
-    hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
-    if (a < 0)
+    get_type_space(o);
+    return 1;
+}
+
+/* The attribute `name` of loc, as io_h5_open_dataset; 0 also when there is none. */
+static int open_attr(io_h5_obj *o, hid_t loc, const char *name)
+{
+    o->is_attr = 1;
+    o->id = -1;
+    if (H5Aexists(loc, name) <= 0 || (o->id = H5Aopen(loc, name, H5P_DEFAULT)) < 0)
+        return 0;
+    get_type_space(o);
+    return 1;
+}
+
+void io_h5_close(io_h5_obj *o)
+{
+    if (o->sp >= 0)
+        H5Sclose(o->sp);
+    if (o->t >= 0)
+        H5Tclose(o->t);
+    if (o->is_attr)
+        H5Aclose(o->id);
+    else
+        H5Dclose(o->id);
+    o->id = o->t = o->sp = -1;
+}
+
+int io_h5_get_num_attr(hid_t loc, const char *name, hid_t mtype, void *out)
+{
+    io_h5_obj a;
+    if (!open_attr(&a, loc, name))
         return 0;
     int ok = 0;
-    hid_t t = H5Aget_type(a), sp = H5Aget_space(a);
-    if (t >= 0 && sp >= 0) {
-        H5T_class_t c = H5Tget_class(t);
-        if ((c == H5T_INTEGER || c == H5T_FLOAT) && H5Sget_simple_extent_npoints(sp) == 1)
-            ok = H5Aread(a, mtype, out) >= 0;
+    if (a.t >= 0 && a.sp >= 0) {
+        H5T_class_t c = H5Tget_class(a.t);
+        if ((c == H5T_INTEGER || c == H5T_FLOAT) && H5Sget_simple_extent_npoints(a.sp) == 1)
+            ok = H5Aread(a.id, mtype, out) >= 0;
     }
-    if (sp >= 0)
-        H5Sclose(sp);
-    if (t >= 0)
-        H5Tclose(t);
-    H5Aclose(a);
+    io_h5_close(&a);
     return ok;
 }
 
-/* Reads a scalar string attribute, fixed or variable length; malloc'ed, NULL if absent. */
-static char *get_str_attr_id(hid_t a)
+/* Reads a scalar string attribute, fixed or variable length; malloc'ed, NULL if it is not
+ * one. */
+static char *read_str_attr(const io_h5_obj *o)
 {
     char *out = NULL;
-    hid_t t = H5Aget_type(a), sp = H5Aget_space(a), mt = -1;
-    if (t < 0 || sp < 0 || H5Tget_class(t) != H5T_STRING || H5Sget_simple_extent_npoints(sp) != 1)
+    hid_t a = o->id, t = o->t, mt = -1;
+    if (t < 0 || o->sp < 0 || H5Tget_class(t) != H5T_STRING ||
+        H5Sget_simple_extent_npoints(o->sp) != 1)
         goto done;
     htri_t var = H5Tis_variable_str(t);
     if (var > 0) {
@@ -411,26 +283,19 @@ static char *get_str_attr_id(hid_t a)
 done:
     if (mt >= 0)
         H5Tclose(mt);
-    if (sp >= 0)
-        H5Sclose(sp);
-    if (t >= 0)
-        H5Tclose(t);
     return out;
 }
 
+/* The string attribute `name` of loc (as read_str_attr); NULL if absent. */
 static char *get_str_attr(hid_t loc, const char *name)
 {
-    if (H5Aexists(loc, name) <= 0)
+    io_h5_obj a;
+    if (!open_attr(&a, loc, name))
         return NULL;
-    hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
-    if (a < 0)
-        return NULL;
-    char *s = get_str_attr_id(a);
-    H5Aclose(a);
+    char *s = read_str_attr(&a);
+    io_h5_close(&a);
     return s;
 }
-
-/* ---------------------------------------------------------------- snapshot write */
 
 typedef struct h5_handles {
     hid_t f, g, d, sp;
@@ -612,8 +477,8 @@ static sph_status snapshot_paths(const char *dir, const char *name, const io_met
                                  char *file, char *path, char *tmp, sph_error *err)
 {
     int k = snprintf(file, 1024, "%s_%06ld.h5", name, m->step);
-    if (k < 0 || k >= 1024 || !join_path(path, IO_PATH_MAX, dir, file) ||
-        !tmp_name(tmp, IO_PATH_MAX + 8, path))
+    if (k < 0 || k >= 1024 || !io_join_path(path, IO_PATH_MAX, dir, file) ||
+        !io_tmp_name(tmp, IO_PATH_MAX + 8, path))
         return err_set(err, SPH_ERR_INPUT, "snapshot path too long: %s/%s", dir ? dir : "", name);
     for (int i = 0; i < m->nattrs; i++) {
         const io_attr *a = &m->attrs[i];
@@ -651,16 +516,16 @@ sph_status io_write_snapshot(const char *dir, const char *name, const fields_reg
     if ((st = make_index(r->n, 0, &index, tmp, err)) != SPH_OK)
         return st;
     const io_rows rows = {r->n, 0, r->n, H5P_DEFAULT, 0};
-    h5_quiet q;
-    quiet_begin(&q);
+    io_h5_quiet q;
+    io_h5_quiet_begin(&q);
     st = write_snapshot_file(tmp, r, m, &rows, H5P_DEFAULT, index, err);
-    quiet_end(&q);
+    io_h5_quiet_end(&q);
     free(index);
     if (st != SPH_OK) {
         remove(tmp);
         return st;
     }
-    if ((st = commit_tmp(tmp, path, err)) != SPH_OK)
+    if ((st = io_commit_tmp(tmp, path, err)) != SPH_OK)
         return st;
     if (path_out)
         snprintf(path_out, 1024, "%s", file);
@@ -683,8 +548,8 @@ sph_status io_write_snapshot_parallel(const char *dir, const char *name,
                      " of the snapshot", tmp, offset, r->n, total);
     if (st == SPH_OK)
         st = make_index(r->n, (size_t)offset, &index, tmp, err);
-    h5_quiet q;
-    quiet_begin(&q);
+    io_h5_quiet q;
+    io_h5_quiet_begin(&q);
     if (st == SPH_OK) {
         if ((fapl = H5Pcreate(H5P_FILE_ACCESS)) < 0)
             st = h5_fail(err, SPH_ERR_RUNTIME, "H5Pcreate", tmp, "file access list");
@@ -704,7 +569,7 @@ sph_status io_write_snapshot_parallel(const char *dir, const char *name,
         H5Pclose(dxpl);
     if (fapl >= 0)
         H5Pclose(fapl);
-    quiet_end(&q);
+    io_h5_quiet_end(&q);
     free(index);
     /* Every rank has closed the file (H5Fclose is collective): rank 0 alone commits it. */
     st = comm_agree(st, err);
@@ -712,7 +577,7 @@ sph_status io_write_snapshot_parallel(const char *dir, const char *name,
         if (st != SPH_OK)
             remove(tmp);
         else
-            st = commit_tmp(tmp, path, err);
+            st = io_commit_tmp(tmp, path, err);
     }
     if ((st = comm_agree(st, err)) != SPH_OK)
         return st;
@@ -721,46 +586,42 @@ sph_status io_write_snapshot_parallel(const char *dir, const char *name,
     return SPH_OK;
 }
 
-/* ---------------------------------------------------------------- snapshot read */
-
-typedef struct attr_ctx {
-    io_meta *m;
-} attr_ctx;
-
 static herr_t collect_attr(hid_t loc, const char *name, const H5A_info_t *info, void *data)
 {
     (void)info;
-    io_meta *m = ((attr_ctx *)data)->m;
+    io_meta *m = data;
     if (is_fixed_attr(name) || strlen(name) >= sizeof m->attrs[0].name ||
         m->nattrs >= IO_MAX_ATTRS)
         return 0;
-    hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
-    if (a < 0)
+    io_h5_obj a;
+    if (!open_attr(&a, loc, name))
         return 0;
-    hid_t t = H5Aget_type(a), sp = H5Aget_space(a);
-    if (t >= 0 && sp >= 0) {
-        H5T_class_t c = H5Tget_class(t);
-        hssize_t np = H5Sget_simple_extent_npoints(sp);
+    if (a.t >= 0 && a.sp >= 0) {
+        H5T_class_t c = H5Tget_class(a.t);
+        hssize_t np = H5Sget_simple_extent_npoints(a.sp);
         if ((c == H5T_FLOAT || c == H5T_INTEGER) && np >= 1 && np <= 16) {
             double d[16];
             int64_t l[16];
-            if (c == H5T_FLOAT && H5Aread(a, H5T_NATIVE_DOUBLE, d) >= 0)
+            if (c == H5T_FLOAT && H5Aread(a.id, H5T_NATIVE_DOUBLE, d) >= 0)
                 io_meta_put_d(m, name, d, (int)np);
-            else if (c == H5T_INTEGER && H5Aread(a, H5T_NATIVE_INT64, l) >= 0)
+            else if (c == H5T_INTEGER && H5Aread(a.id, H5T_NATIVE_INT64, l) >= 0)
                 io_meta_put_l(m, name, l, (int)np);
         } else if (c == H5T_STRING) {
-            char *s = get_str_attr_id(a);
+            char *s = read_str_attr(&a);
             if (s && strlen(s) < sizeof m->attrs[0].s)
                 io_meta_put_s(m, name, s);
             free(s);
         }
     }
-    if (sp >= 0)
-        H5Sclose(sp);
-    if (t >= 0)
-        H5Tclose(t);
-    H5Aclose(a);
+    io_h5_close(&a);
     return 0;
+}
+
+/* Every root attribute that is not a fixed one into m->attrs (see io_read_snapshot). */
+static void collect_attrs(hid_t f, io_meta *m)
+{
+    hsize_t idx = 0;
+    H5Aiterate2(f, H5_INDEX_NAME, H5_ITER_INC, &idx, collect_attr, m);
 }
 
 /* Does the dataset's file type hold `type` exactly (class, size, signedness)? */
@@ -784,16 +645,16 @@ static sph_status read_snapshot_file(const char *path, hid_t f, fields_registry 
     for (int i = 0; i < FIELDS_MAX; i++)
         ds[i] = -1;
     int64_t step = 0, dim = 0, count = -1;
-    if (!get_num_attr(f, "time", H5T_NATIVE_DOUBLE, &m->time) ||
-        !get_num_attr(f, "dt", H5T_NATIVE_DOUBLE, &m->dt) ||
-        !get_num_attr(f, "step", H5T_NATIVE_INT64, &step) ||
-        !get_num_attr(f, "dimension", H5T_NATIVE_INT64, &dim))
+    if (!io_h5_get_num_attr(f, "time", H5T_NATIVE_DOUBLE, &m->time) ||
+        !io_h5_get_num_attr(f, "dt", H5T_NATIVE_DOUBLE, &m->dt) ||
+        !io_h5_get_num_attr(f, "step", H5T_NATIVE_INT64, &step) ||
+        !io_h5_get_num_attr(f, "dimension", H5T_NATIVE_INT64, &dim))
         return err_set(err, SPH_ERR_INPUT,
                        "%s: not a snapshot (root attributes time, dt, step, dimension required)",
                        path);
     m->step = (long)step;
     m->dim = (int)dim;
-    int have_count = get_num_attr(f, "particle_count", H5T_NATIVE_INT64, &count) && count >= 0;
+    int have_count = io_h5_get_num_attr(f, "particle_count", H5T_NATIVE_INT64, &count) && count >= 0;
 
     char *name = get_str_attr(f, "scene_name"), *text = get_str_attr(f, "scene_text");
     size_t ln = name ? strlen(name) : 0, lt = text ? strlen(text) : 0;
@@ -811,9 +672,7 @@ static sph_status read_snapshot_file(const char *path, hid_t f, fields_registry 
     m->scene_name = block;
     m->scene_text = block + ln + 1;
 
-    attr_ctx ctx = {m};
-    hsize_t idx = 0;
-    H5Aiterate2(f, H5_INDEX_NAME, H5_ITER_INC, &idx, collect_attr, &ctx);
+    collect_attrs(f, m);
 
     /* Check every RESTART dataset before touching the registry. */
     if ((g = H5Gopen2(f, "particles", H5P_DEFAULT)) < 0) {
@@ -891,8 +750,8 @@ sph_status io_read_snapshot(const char *path, fields_registry *r, io_meta *m, ch
     *strings = NULL;
     memset(m, 0, sizeof *m);
     m->scene_name = m->scene_text = "";
-    h5_quiet q;
-    quiet_begin(&q);
+    io_h5_quiet q;
+    io_h5_quiet_begin(&q);
     sph_status st;
     hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
     if (f < 0) {
@@ -901,7 +760,7 @@ sph_status io_read_snapshot(const char *path, fields_registry *r, io_meta *m, ch
         st = read_snapshot_file(path, f, r, m, strings, err);
         H5Fclose(f);
     }
-    quiet_end(&q);
+    io_h5_quiet_end(&q);
     if (st != SPH_OK) {
         free(*strings);
         *strings = NULL;
@@ -910,21 +769,14 @@ sph_status io_read_snapshot(const char *path, fields_registry *r, io_meta *m, ch
     return st;
 }
 
-/* ---------------------------------------------------------------- snapshot info */
-
-typedef struct info_ctx {
-    strbuf *b;
-    const char *path;
-} info_ctx;
-
 static herr_t info_dataset(hid_t g, const char *name, const H5L_info_t *li, void *data)
 {
     (void)li;
-    info_ctx *c = data;
-    hid_t d = H5Dopen2(g, name, H5P_DEFAULT);
-    if (d < 0)
+    strbuf *b = data;
+    io_h5_obj d;
+    if (!io_h5_open_dataset(&d, g, name))
         return 0;
-    hid_t t = H5Dget_type(d), sp = H5Dget_space(d);
+    const hid_t t = d.t, sp = d.sp;
     hsize_t dims[8] = {0};
     int rank = sp >= 0 ? H5Sget_simple_extent_ndims(sp) : -1;
     if (rank >= 0 && rank <= 8)
@@ -940,47 +792,43 @@ static herr_t info_dataset(hid_t g, const char *name, const H5L_info_t *li, void
                  : sz == 1 ? (H5Tget_sign(t) == H5T_SGN_NONE ? "uint8" : "int8")
                            : "integer";
     }
-    char *unit = get_str_attr(d, "unit");
-    sb_printf(c->b, "  /particles/%-24s %-8s ", name, tl);
+    char *unit = get_str_attr(d.id, "unit");
+    sb_printf(b, "  /particles/%-24s %-8s ", name, tl);
     for (int i = 0; i < rank && i < 8; i++)
-        sb_printf(c->b, "%s%llu", i ? " x " : "", (unsigned long long)dims[i]);
-    sb_printf(c->b, "  [%s]\n", unit ? unit : "?");
+        sb_printf(b, "%s%llu", i ? " x " : "", (unsigned long long)dims[i]);
+    sb_printf(b, "  [%s]\n", unit ? unit : "?");
     free(unit);
-    if (sp >= 0)
-        H5Sclose(sp);
-    if (t >= 0)
-        H5Tclose(t);
-    H5Dclose(d);
+    io_h5_close(&d);
     return 0;
 }
 
 sph_status io_snapshot_info(const char *path, char **out, sph_error *err)
 {
     *out = NULL;
-    h5_quiet q;
-    quiet_begin(&q);
+    io_h5_quiet q;
+    io_h5_quiet_begin(&q);
     sph_status st = SPH_OK;
     hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT), g = -1;
-    strbuf b = {0};
+    strbuf b = STRBUF_INIT;
     if (f < 0) {
         st = h5_fail(err, SPH_ERR_INPUT, "H5Fopen", path, NULL);
         goto done;
     }
     double time = 0, dt = 0;
     int64_t step = 0, dim = 0, count = 0;
-    int ok = get_num_attr(f, "time", H5T_NATIVE_DOUBLE, &time) &&
-             get_num_attr(f, "step", H5T_NATIVE_INT64, &step);
-    get_num_attr(f, "dt", H5T_NATIVE_DOUBLE, &dt);
-    get_num_attr(f, "dimension", H5T_NATIVE_INT64, &dim);
-    get_num_attr(f, "particle_count", H5T_NATIVE_INT64, &count);
+    int ok = io_h5_get_num_attr(f, "time", H5T_NATIVE_DOUBLE, &time) &&
+             io_h5_get_num_attr(f, "step", H5T_NATIVE_INT64, &step);
+    io_h5_get_num_attr(f, "dt", H5T_NATIVE_DOUBLE, &dt);
+    io_h5_get_num_attr(f, "dimension", H5T_NATIVE_INT64, &dim);
+    io_h5_get_num_attr(f, "particle_count", H5T_NATIVE_INT64, &count);
     if (!ok) {
         st = err_set(err, SPH_ERR_INPUT, "%s: not a snapshot (no time/step attributes)", path);
         goto done;
     }
     char *name = get_str_attr(f, "scene_name"), *version = get_str_attr(f, "version");
     char tbuf[40], dbuf[40];
-    fmt_double(tbuf, sizeof tbuf, time);
-    fmt_double(dbuf, sizeof dbuf, dt);
+    io_fmt_double(tbuf, sizeof tbuf, time);
+    io_fmt_double(dbuf, sizeof dbuf, dt);
     sb_printf(&b,
               "file: %s\nscene: %s\nversion: %s\nstep: %" PRId64 "\ntime: %s s\ndt: %s s\n"
               "particles: %" PRId64 "\ndimension: %" PRId64 "\n",
@@ -991,9 +839,7 @@ sph_status io_snapshot_info(const char *path, char **out, sph_error *err)
     /* Restart attributes written by the caller, then the datasets. */
     io_meta m;
     memset(&m, 0, sizeof m);
-    attr_ctx ctx = {&m};
-    hsize_t idx = 0;
-    H5Aiterate2(f, H5_INDEX_NAME, H5_ITER_INC, &idx, collect_attr, &ctx);
+    collect_attrs(f, &m);
     if (m.nattrs > 0)
         sb_printf(&b, "attributes:\n");
     for (int i = 0; i < m.nattrs; i++) {
@@ -1005,7 +851,7 @@ sph_status io_snapshot_info(const char *path, char **out, sph_error *err)
             if (a->is_int == IO_ATTR_INT)
                 sb_printf(&b, " %" PRId64, a->l[j]);
             else {
-                fmt_double(tbuf, sizeof tbuf, a->d[j]);
+                io_fmt_double(tbuf, sizeof tbuf, a->d[j]);
                 sb_printf(&b, " %s", tbuf);
             }
         }
@@ -1013,441 +859,17 @@ sph_status io_snapshot_info(const char *path, char **out, sph_error *err)
     }
     sb_printf(&b, "datasets:\n");
     if ((g = H5Gopen2(f, "particles", H5P_DEFAULT)) >= 0) {
-        info_ctx ic = {&b, path};
         hsize_t li = 0;
-        H5Literate(g, H5_INDEX_NAME, H5_ITER_INC, &li, info_dataset, &ic);
+        H5Literate(g, H5_INDEX_NAME, H5_ITER_INC, &li, info_dataset, &b);
     }
-    if (b.failed || !b.p) {
+    if (!(*out = sb_take(&b)))
         st = err_set(err, SPH_ERR_RUNTIME, "out of memory describing %s", path);
-        goto done;
-    }
-    *out = b.p;
-    b.p = NULL;
 done:
-    free(b.p);
+    sb_free(&b);
     if (g >= 0)
         H5Gclose(g);
     if (f >= 0)
         H5Fclose(f);
-    quiet_end(&q);
+    io_h5_quiet_end(&q);
     return st;
-}
-
-/* ---------------------------------------------------------------- XDMF series */
-
-typedef struct list_ctx {
-    io_series *s;
-} list_ctx;
-
-static herr_t list_field(hid_t g, const char *name, const H5L_info_t *li, void *data)
-{
-    (void)li;
-    io_series *s = ((list_ctx *)data)->s;
-    if (strcmp(name, "position") == 0 || strcmp(name, "index") == 0 || s->nfields >= 32 ||
-        strlen(name) >= sizeof s->field_name[0])
-        return 0;
-    hid_t d = H5Dopen2(g, name, H5P_DEFAULT);
-    if (d < 0)
-        return 0;
-    hid_t t = H5Dget_type(d), sp = H5Dget_space(d);
-    if (t >= 0 && sp >= 0) {
-        int rank = H5Sget_simple_extent_ndims(sp);
-        hsize_t dims[2] = {0, 1};
-        char kind = 0;
-        H5T_class_t c = H5Tget_class(t);
-        size_t size = H5Tget_size(t);
-        if (c == H5T_FLOAT && size == 8)
-            kind = 'd';
-        else if (c == H5T_INTEGER && size == 8)
-            kind = 'l';
-        else if (c == H5T_INTEGER && size == 1)
-            kind = 'b';
-        if (kind && (rank == 1 || rank == 2) && H5Sget_simple_extent_dims(sp, dims, NULL) >= 0) {
-            int k = s->nfields++;
-            snprintf(s->field_name[k], sizeof s->field_name[k], "%s", name);
-            s->field_ncomp[k] = rank == 1 ? 1 : (int)dims[1];
-            s->field_type[k] = kind;
-        }
-    }
-    if (sp >= 0)
-        H5Sclose(sp);
-    if (t >= 0)
-        H5Tclose(t);
-    H5Dclose(d);
-    return 0;
-}
-
-/* Fill s->dim and/or s->field_* from a snapshot; 1 on success. */
-static int series_describe_from(io_series *s, const char *path)
-{
-    h5_quiet q;
-    quiet_begin(&q);
-    int ok = 0;
-    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
-    if (f >= 0) {
-        int64_t dim = 0;
-        ok = 1;
-        if (s->dim == 0) {
-            ok = get_num_attr(f, "dimension", H5T_NATIVE_INT64, &dim) && (dim == 2 || dim == 3);
-            if (ok)
-                s->dim = (int)dim;
-        }
-        if (ok && s->nfields == 0) {
-            hid_t g = H5Gopen2(f, "particles", H5P_DEFAULT);
-            ok = g >= 0;
-            if (ok) {
-                list_ctx c = {s};
-                hsize_t idx = 0;
-                ok = H5Literate(g, H5_INDEX_NAME, H5_ITER_INC, &idx, list_field, &c) >= 0;
-                H5Gclose(g);
-            }
-        }
-        H5Fclose(f);
-    }
-    quiet_end(&q);
-    return ok;
-}
-
-static void xdmf_item(strbuf *b, const char *indent, size_t n, int ncomp, char kind,
-                      const char *file, const char *dataset)
-{
-    const char *nt = kind == 'd' ? "Float" : kind == 'l' ? "Int" : "UChar";
-    int prec = kind == 'b' ? 1 : 8;
-    sb_printf(b, "%s<DataItem Dimensions=\"%zu", indent, n);
-    if (ncomp > 1)
-        sb_printf(b, " %d", ncomp);
-    sb_printf(b, "\" NumberType=\"%s\" Precision=\"%d\" Format=\"HDF\">", nt, prec);
-    sb_xml(b, file);
-    sb_printf(b, ":/particles/");
-    sb_xml(b, dataset);
-    sb_printf(b, "</DataItem>\n");
-}
-
-static const char *attribute_kind(int ncomp, int dim)
-{
-    if (ncomp == 1)
-        return "Scalar";
-    if (ncomp == dim)
-        return "Vector";
-    if (ncomp == 6)
-        return "Tensor6";
-    if (ncomp == 9)
-        return "Tensor";
-    return "Matrix";
-}
-
-static char *series_xml(const io_series *s, const char *name)
-{
-    strbuf b = {0};
-    const int dim = s->dim == 2 ? 2 : 3;
-    sb_printf(&b, "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
-                  "<Xdmf xmlns:xi=\"http://www.w3.org/2001/XInclude\" Version=\"3.0\">\n"
-                  "  <Domain>\n    <Grid Name=\"");
-    sb_xml(&b, name);
-    sb_printf(&b, "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
-    for (int i = 0; i < s->count; i++) {
-        const io_series_entry *e = &s->e[i];
-        char tbuf[40];
-        fmt_double(tbuf, sizeof tbuf, e->time);
-        sb_printf(&b, "      <Grid Name=\"");
-        sb_xml(&b, name);
-        sb_printf(&b, "_%06ld\" GridType=\"Uniform\">\n", e->step);
-        sb_printf(&b, "        <Time Value=\"%s\"/>\n", tbuf);
-        sb_printf(&b,
-                  "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%zu\" "
-                  "NodesPerElement=\"1\">\n",
-                  e->n);
-        xdmf_item(&b, "          ", e->n, 1, 'l', e->file, "index");
-        sb_printf(&b, "        </Topology>\n");
-        sb_printf(&b, "        <Geometry GeometryType=\"%s\">\n", dim == 2 ? "XY" : "XYZ");
-        xdmf_item(&b, "          ", e->n, dim, 'd', e->file, "position");
-        sb_printf(&b, "        </Geometry>\n");
-        for (int k = 0; k < s->nfields; k++) {
-            sb_printf(&b, "        <Attribute Name=\"");
-            sb_xml(&b, s->field_name[k]);
-            sb_printf(&b, "\" AttributeType=\"%s\" Center=\"Node\">\n",
-                      attribute_kind(s->field_ncomp[k], dim));
-            xdmf_item(&b, "          ", e->n, s->field_ncomp[k], s->field_type[k], e->file,
-                      s->field_name[k]);
-            sb_printf(&b, "        </Attribute>\n");
-        }
-        sb_printf(&b, "      </Grid>\n");
-    }
-    sb_printf(&b, "    </Grid>\n  </Domain>\n</Xdmf>\n");
-    if (b.failed) {
-        free(b.p);
-        return NULL;
-    }
-    return b.p;
-}
-
-static sph_status series_write(const io_series *s, const char *dir, const char *name,
-                               sph_error *err)
-{
-    char file[512], path[IO_PATH_MAX];
-    int k = snprintf(file, sizeof file, "%s.xdmf", name);
-    if (k < 0 || (size_t)k >= sizeof file || !join_path(path, sizeof path, dir, file))
-        return err_set(err, SPH_ERR_INPUT, "series path too long: %s/%s", dir ? dir : "", name);
-    char *text = series_xml(s, name);
-    if (!text)
-        return err_set(err, SPH_ERR_RUNTIME, "out of memory writing %s", path);
-    sph_status st = io_write_text_atomic(path, text, err);
-    free(text);
-    return st;
-}
-
-static int series_reserve(io_series *s, int need)
-{
-    if (need <= s->cap)
-        return 1;
-    int cap = s->cap < 16 ? 16 : s->cap;
-    while (cap < need) {
-        if (cap > INT32_MAX / 2)
-            return 0;
-        cap *= 2;
-    }
-    size_t bytes;
-    if (!size_mul((size_t)cap, sizeof *s->e, &bytes))
-        return 0;
-    io_series_entry *e = realloc(s->e, bytes);
-    if (!e)
-        return 0;
-    s->e = e;
-    s->cap = cap;
-    return 1;
-}
-
-sph_status io_series_add(io_series *s, const char *dir, const char *name, double time, long step,
-                         size_t n, const char *file, sph_error *err)
-{
-    if (!file || strlen(file) >= sizeof s->e[0].file)
-        return err_set(err, SPH_ERR_INPUT, "snapshot name too long for the series: %s",
-                       file ? file : "(null)");
-    if (s->dim == 0 || s->nfields == 0) {
-        char path[IO_PATH_MAX];
-        int ok = join_path(path, sizeof path, dir, file) && series_describe_from(s, path);
-        if (!ok && s->dim == 0)
-            return err_set(err, SPH_ERR_RUNTIME,
-                           "cannot read the dimension and fields for the series from %s/%s",
-                           dir ? dir : ".", file);
-    }
-    int keep = 0;
-    while (keep < s->count && s->e[keep].step < step)
-        keep++;
-    s->count = keep;
-    if (!series_reserve(s, s->count + 1))
-        return err_set(err, SPH_ERR_RUNTIME, "out of memory growing the series %s", name);
-    io_series_entry *e = &s->e[s->count++];
-    memset(e, 0, sizeof *e);
-    e->time = time;
-    e->step = step;
-    e->n = n;
-    snprintf(e->file, sizeof e->file, "%s", file);
-    return series_write(s, dir, name, err);
-}
-
-void io_series_free(io_series *s)
-{
-    free(s->e);
-    s->e = NULL;
-    s->count = s->cap = 0;
-}
-
-static int entry_cmp(const void *a, const void *b)
-{
-    long x = ((const io_series_entry *)a)->step, y = ((const io_series_entry *)b)->step;
-    return (x > y) - (x < y);
-}
-
-/* <name>_<6 or more digits>.h5 -> step; -1 otherwise. */
-static long parse_snapshot_name(const char *file, const char *name)
-{
-    size_t ln = strlen(name);
-    if (strncmp(file, name, ln) != 0 || file[ln] != '_')
-        return -1;
-    const char *p = file + ln + 1, *q = p;
-    while (*q >= '0' && *q <= '9')
-        q++;
-    if (q - p < 6 || q - p > 18 || strcmp(q, ".h5") != 0)
-        return -1;
-    return strtol(p, NULL, 10);
-}
-
-sph_status io_series_scan(io_series *s, const char *dir, const char *name, long max_step,
-                          sph_error *err)
-{
-    const char *d = dir && dir[0] ? dir : ".";
-    DIR *dp = opendir(d);
-    if (!dp)
-        return err_set(err, SPH_ERR_INPUT, "cannot list %s: %s", d, strerror(errno));
-    s->count = 0;
-    sph_status st = SPH_OK;
-    h5_quiet q;
-    quiet_begin(&q);
-    struct dirent *de;
-    while ((de = readdir(dp))) {
-        long step = parse_snapshot_name(de->d_name, name);
-        if (step < 0 || step > max_step || strlen(de->d_name) >= sizeof s->e[0].file)
-            continue;
-        char path[IO_PATH_MAX];
-        if (!join_path(path, sizeof path, dir, de->d_name))
-            continue;
-        hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
-        if (f < 0)
-            continue;
-        double time = 0;
-        int64_t count = -1;
-        int ok = get_num_attr(f, "time", H5T_NATIVE_DOUBLE, &time) &&
-                 get_num_attr(f, "particle_count", H5T_NATIVE_INT64, &count) && count >= 0;
-        H5Fclose(f);
-        if (!ok)
-            continue;
-        if (!series_reserve(s, s->count + 1)) {
-            st = err_set(err, SPH_ERR_RUNTIME, "out of memory scanning %s", d);
-            break;
-        }
-        io_series_entry *e = &s->e[s->count++];
-        memset(e, 0, sizeof *e);
-        e->time = time;
-        e->step = step;
-        e->n = (size_t)count;
-        snprintf(e->file, sizeof e->file, "%s", de->d_name);
-    }
-    quiet_end(&q);
-    closedir(dp);
-    if (st != SPH_OK)
-        return st;
-    qsort(s->e, (size_t)s->count, sizeof *s->e, entry_cmp);
-    if (s->count > 0 && (s->dim == 0 || s->nfields == 0)) {
-        char path[IO_PATH_MAX];
-        if (join_path(path, sizeof path, dir, s->e[0].file))
-            series_describe_from(s, path);
-    }
-    return SPH_OK;
-}
-
-/* ---------------------------------------------------------------- text files, energy log */
-
-sph_status io_write_text_atomic(const char *path, const char *text, sph_error *err)
-{
-    char tmp[IO_PATH_MAX + 8];
-    if (!tmp_name(tmp, sizeof tmp, path))
-        return err_set(err, SPH_ERR_INPUT, "path too long: %s", path);
-    FILE *fp = fopen(tmp, "w");
-    if (!fp)
-        return err_set(err, SPH_ERR_RUNTIME, "cannot create %s: %s", tmp, strerror(errno));
-    size_t len = strlen(text);
-    int bad = fwrite(text, 1, len, fp) != len || fflush(fp) != 0 || fsync(fileno(fp)) != 0;
-    int e = errno;
-    if (fclose(fp) != 0 && !bad) {
-        bad = 1;
-        e = errno;
-    }
-    if (bad) {
-        remove(tmp);
-        return err_set(err, SPH_ERR_RUNTIME, "cannot write %s: %s", tmp, strerror(e));
-    }
-    if (rename(tmp, path) != 0) {
-        e = errno;
-        remove(tmp);
-        return err_set(err, SPH_ERR_RUNTIME, "cannot rename %s to %s: %s", tmp, path, strerror(e));
-    }
-    fsync_dir_of(path);
-    return SPH_OK;
-}
-
-static const char energy_header[] =
-    "step,time,dt,kinetic,potential,internal,total,wall_loss,alpha_mean,alpha_min,"
-    "alpha_clamped_fraction,carry_left,forced_work,particles,ranks,imbalance,wall_seconds\n";
-
-/* Keep the header and the lines of steps < first_step; everything else goes. */
-static sph_status energy_truncate(const char *path, long first_step, sph_error *err)
-{
-    FILE *in = fopen(path, "r");
-    if (!in) {
-        if (errno == ENOENT)
-            return SPH_OK; /* nothing to keep: opened fresh by the caller */
-        return err_set(err, SPH_ERR_RUNTIME, "cannot read %s: %s", path, strerror(errno));
-    }
-    strbuf b = {0};
-    sb_printf(&b, "%s", energy_header);
-    char *line = NULL;
-    size_t cap = 0;
-    ssize_t len;
-    while ((len = getline(&line, &cap, in)) > 0) {
-        char *end;
-        errno = 0;
-        long step = strtol(line, &end, 10);
-        if (end == line || *end != ',' || errno != 0 || step >= first_step)
-            continue; /* header, torn last line of a killed run, or a step to redo */
-        if (line[len - 1] != '\n')
-            continue;
-        sb_printf(&b, "%s", line);
-    }
-    int rerr = ferror(in);
-    free(line);
-    fclose(in);
-    if (rerr) {
-        free(b.p);
-        return err_set(err, SPH_ERR_RUNTIME, "cannot read %s", path);
-    }
-    if (b.failed) {
-        free(b.p);
-        return err_set(err, SPH_ERR_RUNTIME, "out of memory rewriting %s", path);
-    }
-    sph_status st = io_write_text_atomic(path, b.p, err);
-    free(b.p);
-    return st;
-}
-
-sph_status io_energy_open(io_energy_log *log, const char *dir, const char *name, int append,
-                          long first_step, sph_error *err)
-{
-    log->fp = NULL;
-    char file[512];
-    int k = snprintf(file, sizeof file, "%s_energy.csv", name);
-    if (k < 0 || (size_t)k >= sizeof file || !join_path(log->path, sizeof log->path, dir, file))
-        return err_set(err, SPH_ERR_INPUT, "energy log path too long: %s/%s", dir ? dir : "",
-                       name);
-    int fresh = 1;
-    if (append) {
-        sph_status st = energy_truncate(log->path, first_step, err);
-        if (st != SPH_OK)
-            return st;
-        struct stat sb;
-        fresh = stat(log->path, &sb) != 0;
-    }
-    log->fp = fopen(log->path, fresh ? "w" : "a");
-    if (!log->fp)
-        return err_set(err, SPH_ERR_RUNTIME, "cannot open %s: %s", log->path, strerror(errno));
-    if (fresh && (fputs(energy_header, log->fp) < 0 || fflush(log->fp) != 0)) {
-        int e = errno;
-        fclose(log->fp);
-        log->fp = NULL;
-        return err_set(err, SPH_ERR_RUNTIME, "cannot write %s: %s", log->path, strerror(e));
-    }
-    return SPH_OK;
-}
-
-sph_status io_energy_write(io_energy_log *log, const io_energy_row *w, sph_error *err)
-{
-    if (!log->fp)
-        return err_set(err, SPH_ERR_RUNTIME, "energy log %s is not open", log->path);
-    int k = fprintf(log->fp,
-                    "%ld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
-                    "%zu,%d,%.17g,%.17g\n",
-                    w->step, w->time, w->dt, w->kinetic, w->potential, w->internal, w->total,
-                    w->wall_loss, w->alpha_mean, w->alpha_min, w->alpha_clamped_fraction,
-                    w->carry_left, w->forced_work, w->particles, w->ranks, w->imbalance,
-                    w->wall_seconds);
-    if (k < 0 || fflush(log->fp) != 0)
-        return err_set(err, SPH_ERR_RUNTIME, "cannot write %s: %s", log->path, strerror(errno));
-    return SPH_OK;
-}
-
-void io_energy_close(io_energy_log *log)
-{
-    if (log->fp)
-        fclose(log->fp);
-    log->fp = NULL;
 }

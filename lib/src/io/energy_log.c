@@ -1,0 +1,106 @@
+/* energy_log: see energy_log.h. */
+#include "io/energy_log.h"
+
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+
+#include "base/strbuf.h"
+#include "io/files.h"
+
+static const char energy_header[] =
+    "step,time,dt,kinetic,potential,internal,total,wall_loss,alpha_mean,alpha_min,"
+    "alpha_clamped_fraction,carry_left,forced_work,particles,ranks,imbalance,wall_seconds\n";
+
+/* Keep the header and the lines of steps < first_step; everything else goes. */
+static sph_status energy_truncate(const char *path, long first_step, sph_error *err)
+{
+    FILE *in = fopen(path, "r");
+    if (!in) {
+        if (errno == ENOENT)
+            return SPH_OK; /* nothing to keep: opened fresh by the caller */
+        return err_set(err, SPH_ERR_RUNTIME, "cannot read %s: %s", path, strerror(errno));
+    }
+    strbuf b = STRBUF_INIT;
+    sb_printf(&b, "%s", energy_header);
+    char *line = NULL;
+    size_t cap = 0;
+    ssize_t len;
+    while ((len = getline(&line, &cap, in)) > 0) {
+        char *end;
+        errno = 0;
+        long step = strtol(line, &end, 10);
+        if (end == line || *end != ',' || errno != 0 || step >= first_step)
+            continue; /* header, torn last line of a killed run, or a step to redo */
+        if (line[len - 1] != '\n')
+            continue;
+        sb_printf(&b, "%s", line);
+    }
+    int rerr = ferror(in);
+    free(line);
+    fclose(in);
+    if (rerr) {
+        sb_free(&b);
+        return err_set(err, SPH_ERR_RUNTIME, "cannot read %s", path);
+    }
+    char *text = sb_take(&b);
+    if (!text)
+        return err_set(err, SPH_ERR_RUNTIME, "out of memory rewriting %s", path);
+    sph_status st = io_write_text_atomic(path, text, err);
+    free(text);
+    return st;
+}
+
+sph_status io_energy_open(io_energy_log *log, const char *dir, const char *name, int append,
+                          long first_step, sph_error *err)
+{
+    log->fp = NULL;
+    char file[512];
+    int k = snprintf(file, sizeof file, "%s_energy.csv", name);
+    if (k < 0 || (size_t)k >= sizeof file || !io_join_path(log->path, sizeof log->path, dir, file))
+        return err_set(err, SPH_ERR_INPUT, "energy log path too long: %s/%s", dir ? dir : "",
+                       name);
+    int fresh = 1;
+    if (append) {
+        sph_status st = energy_truncate(log->path, first_step, err);
+        if (st != SPH_OK)
+            return st;
+        struct stat sb;
+        fresh = stat(log->path, &sb) != 0;
+    }
+    log->fp = fopen(log->path, fresh ? "w" : "a");
+    if (!log->fp)
+        return err_set(err, SPH_ERR_RUNTIME, "cannot open %s: %s", log->path, strerror(errno));
+    if (fresh && (fputs(energy_header, log->fp) < 0 || fflush(log->fp) != 0)) {
+        int e = errno;
+        fclose(log->fp);
+        log->fp = NULL;
+        return err_set(err, SPH_ERR_RUNTIME, "cannot write %s: %s", log->path, strerror(e));
+    }
+    return SPH_OK;
+}
+
+sph_status io_energy_write(io_energy_log *log, const io_energy_row *w, sph_error *err)
+{
+    if (!log->fp)
+        return err_set(err, SPH_ERR_RUNTIME, "energy log %s is not open", log->path);
+    int k = fprintf(log->fp,
+                    "%ld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
+                    "%zu,%d,%.17g,%.17g\n",
+                    w->step, w->time, w->dt, w->kinetic, w->potential, w->internal, w->total,
+                    w->wall_loss, w->alpha_mean, w->alpha_min, w->alpha_clamped_fraction,
+                    w->carry_left, w->forced_work, w->particles, w->ranks, w->imbalance,
+                    w->wall_seconds);
+    if (k < 0 || fflush(log->fp) != 0)
+        return err_set(err, SPH_ERR_RUNTIME, "cannot write %s: %s", log->path, strerror(errno));
+    return SPH_OK;
+}
+
+void io_energy_close(io_energy_log *log)
+{
+    if (log->fp)
+        fclose(log->fp);
+    log->fp = NULL;
+}

@@ -1,0 +1,116 @@
+/* files: see files.h. */
+#include "io/files.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+int io_join_path(char *out, size_t cap, const char *dir, const char *file)
+{
+    int k = (dir && dir[0]) ? snprintf(out, cap, "%s/%s", dir, file) : snprintf(out, cap, "%s", file);
+    return k >= 0 && (size_t)k < cap;
+}
+
+int io_tmp_name(char *out, size_t cap, const char *path)
+{
+    int k = snprintf(out, cap, "%s.tmp", path);
+    return k >= 0 && (size_t)k < cap;
+}
+
+/* Flush a closed file's data to stable storage before the rename makes it visible. */
+static int fsync_path(const char *path)
+{
+    int fd = open(path, O_RDONLY);
+    if (fd < 0)
+        return -1;
+    int rc = fsync(fd);
+    close(fd);
+    return rc;
+}
+
+/* Persist the rename itself; failure is harmless (some file systems refuse), so ignored. */
+static void fsync_dir_of(const char *path)
+{
+    char dir[IO_PATH_MAX];
+    snprintf(dir, sizeof dir, "%s", path);
+    char *slash = strrchr(dir, '/');
+    if (slash == dir)
+        slash[1] = '\0';
+    else if (slash)
+        *slash = '\0';
+    else
+        snprintf(dir, sizeof dir, ".");
+    int fd = open(dir, O_RDONLY);
+    if (fd >= 0) {
+        (void)fsync(fd);
+        close(fd);
+    }
+}
+
+/* The last step of both writers: tmp's data is already on disk. */
+static sph_status rename_tmp(const char *tmp, const char *path, sph_error *err)
+{
+    if (rename(tmp, path) != 0) {
+        int e = errno;
+        remove(tmp);
+        return err_set(err, SPH_ERR_RUNTIME, "cannot rename %s to %s: %s", tmp, path, strerror(e));
+    }
+    fsync_dir_of(path);
+    return SPH_OK;
+}
+
+sph_status io_commit_tmp(const char *tmp, const char *path, sph_error *err)
+{
+    if (fsync_path(tmp) != 0) {
+        int e = errno;
+        remove(tmp);
+        return err_set(err, SPH_ERR_RUNTIME, "cannot sync %s: %s", tmp, strerror(e));
+    }
+    return rename_tmp(tmp, path, err);
+}
+
+sph_status io_write_text_atomic(const char *path, const char *text, sph_error *err)
+{
+    char tmp[IO_PATH_MAX + 8];
+    if (!io_tmp_name(tmp, sizeof tmp, path))
+        return err_set(err, SPH_ERR_INPUT, "path too long: %s", path);
+    FILE *fp = fopen(tmp, "w");
+    if (!fp)
+        return err_set(err, SPH_ERR_RUNTIME, "cannot create %s: %s", tmp, strerror(errno));
+    size_t len = strlen(text);
+    int bad = fwrite(text, 1, len, fp) != len || fflush(fp) != 0 || fsync(fileno(fp)) != 0;
+    int e = errno;
+    if (fclose(fp) != 0 && !bad) {
+        bad = 1;
+        e = errno;
+    }
+    if (bad) {
+        remove(tmp);
+        return err_set(err, SPH_ERR_RUNTIME, "cannot write %s: %s", tmp, strerror(e));
+    }
+    return rename_tmp(tmp, path, err);
+}
+
+sph_status io_make_dirs(const char *dir, sph_error *err)
+{
+    if (!dir || !*dir)
+        return SPH_OK;
+    char buf[1024];
+    snprintf(buf, sizeof buf, "%s", dir);
+    /* Each prefix ending before a '/', then the whole path. */
+    for (char *p = buf + 1;; p++) {
+        if (*p != '/' && *p != '\0')
+            continue;
+        const char c = *p;
+        *p = '\0';
+        if (mkdir(buf, 0755) != 0 && errno != EEXIST)
+            return err_set(err, SPH_ERR_RUNTIME, "cannot create directory %s: %s", buf,
+                           strerror(errno));
+        if (c == '\0')
+            return SPH_OK;
+        *p = c;
+    }
+}

@@ -1,0 +1,45 @@
+/* files: the file-system side of every output: paths joined from a directory and a name,
+ * directories made with their parents, and files written atomically (a temporary, fsync'ed
+ * and renamed onto the final name).
+ *
+ * Invariants:
+ * - Files are written under "<final>.tmp" and renamed when complete and closed, so a killed
+ *   run never leaves a torn snapshot or series file.
+ * - The temporary is closed and fsync'ed before rename(2) makes it visible; on any failure
+ *   it is removed, so neither a torn nor a stray file is left behind.
+ * - No exit, no abort, no global mutable state. */
+#ifndef SPH_IO_FILES_H
+#define SPH_IO_FILES_H
+
+#include <stddef.h>
+
+#include "base/common.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Room for "<dir>/<file>" with a 1023-byte file name and a directory of some length. */
+#define IO_PATH_MAX 1280
+
+/* "<dir>/<file>" into out, or file alone when dir is NULL or ""; 0 if it does not fit. */
+int io_join_path(char *out, size_t cap, const char *dir, const char *file);
+
+/* "<path>.tmp" into out; 0 if it does not fit. */
+int io_tmp_name(char *out, size_t cap, const char *path);
+
+/* Make a closed, complete temporary file the final one: fsync tmp, rename it onto path and
+ * sync the directory. On failure tmp is removed. */
+sph_status io_commit_tmp(const char *tmp, const char *path, sph_error *err);
+
+/* Write a text file atomically (temp + rename): used for <name>_used.yaml. */
+sph_status io_write_text_atomic(const char *path, const char *text, sph_error *err);
+
+/* Create dir and its missing parents (mode 0755); existing ones are fine. NULL or "" is the
+ * current directory: nothing to do. The path is cut to 1023 bytes. */
+sph_status io_make_dirs(const char *dir, sph_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

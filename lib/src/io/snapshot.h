@@ -1,0 +1,111 @@
+/* snapshot: one self-describing HDF5 file per output time, made from the field registry and
+ * a little metadata (io_meta), read back for a restart, and described for `sph info`.
+ *
+ * Invariants:
+ * - A snapshot holds every field of the registry flagged OUTPUT or RESTART under
+ *   /particles/<name> (N x ncomp, or N for ncomp == 1), with a "unit" attribute each, plus
+ *   /particles/index (0..N-1, int64) for XDMF connectivity, and root attributes: time, step,
+ *   dt, dimension, scene_name, scene_text, version, particle_count, and every io_attr the
+ *   caller passes (restart state).
+ * - The writer iterates the registry (fields flagged OUTPUT or RESTART); it keeps no list of
+ *   its own. The reader checks every RESTART field (presence, type, shape) before it touches
+ *   the registry.
+ * - A snapshot is written under "<final>.tmp" and committed by io_commit_tmp (files.h).
+ * - With several ranks and parallel HDF5 a snapshot is written by all ranks into one file
+ *   (io_write_snapshot_parallel); its content (datasets, shapes, attributes, row order) is
+ *   that of the one-rank file. io never names MPI: the MPI-IO property lists are set in
+ *   comm. Reading needs no MPI: every reader opens the whole file with the default driver.
+ * - io functions never exit or abort and keep no global mutable state; HDF5's own error
+ *   printing is silenced for the duration of each call and restored afterwards, and
+ *   failures are reported with the HDF5 call and file that failed:
+ *   "HDF5 H5Fcreate failed on X: ...". */
+#ifndef SPH_IO_SNAPSHOT_H
+#define SPH_IO_SNAPSHOT_H
+
+#include <stdint.h>
+
+#include "base/common.h"
+#include "fields.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define IO_MAX_ATTRS 64
+
+/* Kinds of io_attr (the values of io_attr.is_int). */
+enum { IO_ATTR_DOUBLE = 0, IO_ATTR_INT = 1, IO_ATTR_STRING = 2 };
+
+typedef struct io_attr {
+    char name[48];
+    int is_int;     /* 1: int64 values, 0: double values, 2: the string in s */
+    int count;      /* number of values (1..16; 1 for a string) */
+    double d[16];
+    int64_t l[16];
+    char s[64];     /* IO_ATTR_STRING: nul-terminated value (short tags such as a kernel name) */
+} io_attr;
+
+typedef struct io_meta {
+    double time, dt;
+    long step;
+    int dim;
+    const char *scene_name;
+    const char *scene_text;
+    int nattrs;
+    io_attr attrs[IO_MAX_ATTRS];
+} io_meta;
+
+/* Helpers to fill / look up io_meta attributes. A put with an existing name replaces it;
+ * count is clamped to 1..16, names to 47 characters, strings to 63; a put beyond
+ * IO_MAX_ATTRS attributes is ignored. io_meta_get returns NULL if absent.
+ * Attribute names must not be one of the fixed root attributes (time, step, dt, dimension,
+ * scene_name, scene_text, version, particle_count): io_write_snapshot rejects them. */
+void io_meta_put_d(io_meta *m, const char *name, const double *v, int count);
+void io_meta_put_l(io_meta *m, const char *name, const int64_t *v, int count);
+void io_meta_put_s(io_meta *m, const char *name, const char *value);
+const io_attr *io_meta_get(const io_meta *m, const char *name);
+
+/* Write <dir>/<name>_<step %06ld>.h5 (dir NULL or "" = current directory). `path_out` (may
+ * be NULL, size >= 1024) receives the file name without the directory.
+ * Storage: F64 as IEEE F64LE, I64 as STD_I64LE, U8 as STD_U8LE, contiguous, uncompressed.
+ * Strings (unit, scene_name, scene_text, version, string io_attrs) are scalar variable-length
+ * UTF-8 string attributes: they live in the global heap, so the 64 KiB object-header limit on
+ * attributes does not bound scene_text. Numeric io_attrs with count 1 are scalar attributes,
+ * others 1-D arrays. The root attribute particle_count (int64) holds N. */
+sph_status io_write_snapshot(const char *dir, const char *name, const fields_registry *r,
+                             const io_meta *m, char *path_out, sph_error *err);
+
+/* The same file written by all ranks together (collective; every rank calls it with the
+ * same dir, name and m): r holds this rank's rows, which are rows [offset, offset + r->n)
+ * of the `total` in the file (offset from comm_exscan_l of the counts, total from
+ * comm_sum_l), so the file equals the one io_write_snapshot makes from all rows in rank
+ * order. Every rank opens the temporary file through MPI-IO, creates the same datasets with
+ * the global shape and writes its hyperslab with a collective transfer (a rank without rows
+ * still takes part); attributes are written with the same values by all. After the
+ * collective close rank 0 syncs and renames; every rank returns the same status (the
+ * message of the lowest failing rank). Needs parallel HDF5 (comm_hdf5_parallel()); without
+ * it the MPI-IO setup fails with SPH_ERR_RUNTIME. */
+sph_status io_write_snapshot_parallel(const char *dir, const char *name,
+                                      const fields_registry *r, const io_meta *m,
+                                      int64_t offset, int64_t total, char *path_out,
+                                      sph_error *err);
+
+/* Read a snapshot: every field already registered in `r` with FIELD_RESTART must be present
+ * with the same type and ncomp (else SPH_ERR_INPUT naming the dataset); r is resized to N
+ * and filled. Fields without FIELD_RESTART are not read (new elements are zero). Meta
+ * attributes are read into m (scene_text and scene_name point to strings malloc'ed into
+ * *strings, which the caller frees; "" when absent). time, step, dt and dimension are
+ * required. Every other numeric root attribute with 1..16 values goes into m->attrs, and
+ * every other string attribute shorter than 64 bytes as IO_ATTR_STRING. A file that cannot
+ * be opened is SPH_ERR_INPUT; nothing in r changes unless all datasets pass the checks. */
+sph_status io_read_snapshot(const char *path, fields_registry *r, io_meta *m, char **strings,
+                            sph_error *err);
+
+/* Text header of a snapshot for `sph info`: time, step, particles, dimension, scene name,
+ * version, datasets with shapes and units. malloc'ed into *out. */
+sph_status io_snapshot_info(const char *path, char **out, sph_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,291 @@
+/* xdmf: see xdmf.h. */
+#include "io/xdmf.h"
+
+#include <dirent.h>
+#include <errno.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "base/strbuf.h"
+#include "io/files.h"
+#include "io/h5util.h"
+
+static herr_t list_field(hid_t g, const char *name, const H5L_info_t *li, void *data)
+{
+    (void)li;
+    io_series *s = data;
+    if (strcmp(name, "position") == 0 || strcmp(name, "index") == 0 || s->nfields >= 32 ||
+        strlen(name) >= sizeof s->field_name[0])
+        return 0;
+    io_h5_obj d;
+    if (!io_h5_open_dataset(&d, g, name))
+        return 0;
+    const hid_t t = d.t, sp = d.sp;
+    if (t >= 0 && sp >= 0) {
+        int rank = H5Sget_simple_extent_ndims(sp);
+        hsize_t dims[2] = {0, 1};
+        char kind = 0;
+        H5T_class_t c = H5Tget_class(t);
+        size_t size = H5Tget_size(t);
+        if (c == H5T_FLOAT && size == 8)
+            kind = 'd';
+        else if (c == H5T_INTEGER && size == 8)
+            kind = 'l';
+        else if (c == H5T_INTEGER && size == 1)
+            kind = 'b';
+        if (kind && (rank == 1 || rank == 2) && H5Sget_simple_extent_dims(sp, dims, NULL) >= 0) {
+            int k = s->nfields++;
+            snprintf(s->field_name[k], sizeof s->field_name[k], "%s", name);
+            s->field_ncomp[k] = rank == 1 ? 1 : (int)dims[1];
+            s->field_type[k] = kind;
+        }
+    }
+    io_h5_close(&d);
+    return 0;
+}
+
+/* Fill s->dim and/or s->field_* from a snapshot; 1 on success. */
+static int series_describe_from(io_series *s, const char *path)
+{
+    io_h5_quiet q;
+    io_h5_quiet_begin(&q);
+    int ok = 0;
+    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f >= 0) {
+        int64_t dim = 0;
+        ok = 1;
+        if (s->dim == 0) {
+            ok = io_h5_get_num_attr(f, "dimension", H5T_NATIVE_INT64, &dim) && (dim == 2 || dim == 3);
+            if (ok)
+                s->dim = (int)dim;
+        }
+        if (ok && s->nfields == 0) {
+            hid_t g = H5Gopen2(f, "particles", H5P_DEFAULT);
+            ok = g >= 0;
+            if (ok) {
+                hsize_t idx = 0;
+                ok = H5Literate(g, H5_INDEX_NAME, H5_ITER_INC, &idx, list_field, s) >= 0;
+                H5Gclose(g);
+            }
+        }
+        H5Fclose(f);
+    }
+    io_h5_quiet_end(&q);
+    return ok;
+}
+
+static void xdmf_item(strbuf *b, const char *indent, size_t n, int ncomp, char kind,
+                      const char *file, const char *dataset)
+{
+    const char *nt = kind == 'd' ? "Float" : kind == 'l' ? "Int" : "UChar";
+    int prec = kind == 'b' ? 1 : 8;
+    sb_printf(b, "%s<DataItem Dimensions=\"%zu", indent, n);
+    if (ncomp > 1)
+        sb_printf(b, " %d", ncomp);
+    sb_printf(b, "\" NumberType=\"%s\" Precision=\"%d\" Format=\"HDF\">", nt, prec);
+    sb_xml(b, file);
+    sb_printf(b, ":/particles/");
+    sb_xml(b, dataset);
+    sb_printf(b, "</DataItem>\n");
+}
+
+static const char *attribute_kind(int ncomp, int dim)
+{
+    if (ncomp == 1)
+        return "Scalar";
+    if (ncomp == dim)
+        return "Vector";
+    if (ncomp == 6)
+        return "Tensor6";
+    if (ncomp == 9)
+        return "Tensor";
+    return "Matrix";
+}
+
+static char *series_xml(const io_series *s, const char *name)
+{
+    strbuf b = STRBUF_INIT;
+    const int dim = s->dim == 2 ? 2 : 3;
+    sb_printf(&b, "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
+                  "<Xdmf xmlns:xi=\"http://www.w3.org/2001/XInclude\" Version=\"3.0\">\n"
+                  "  <Domain>\n    <Grid Name=\"");
+    sb_xml(&b, name);
+    sb_printf(&b, "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
+    for (int i = 0; i < s->count; i++) {
+        const io_series_entry *e = &s->e[i];
+        char tbuf[40];
+        io_fmt_double(tbuf, sizeof tbuf, e->time);
+        sb_printf(&b, "      <Grid Name=\"");
+        sb_xml(&b, name);
+        sb_printf(&b, "_%06ld\" GridType=\"Uniform\">\n", e->step);
+        sb_printf(&b, "        <Time Value=\"%s\"/>\n", tbuf);
+        sb_printf(&b,
+                  "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%zu\" "
+                  "NodesPerElement=\"1\">\n",
+                  e->n);
+        xdmf_item(&b, "          ", e->n, 1, 'l', e->file, "index");
+        sb_printf(&b, "        </Topology>\n");
+        sb_printf(&b, "        <Geometry GeometryType=\"%s\">\n", dim == 2 ? "XY" : "XYZ");
+        xdmf_item(&b, "          ", e->n, dim, 'd', e->file, "position");
+        sb_printf(&b, "        </Geometry>\n");
+        for (int k = 0; k < s->nfields; k++) {
+            sb_printf(&b, "        <Attribute Name=\"");
+            sb_xml(&b, s->field_name[k]);
+            sb_printf(&b, "\" AttributeType=\"%s\" Center=\"Node\">\n",
+                      attribute_kind(s->field_ncomp[k], dim));
+            xdmf_item(&b, "          ", e->n, s->field_ncomp[k], s->field_type[k], e->file,
+                      s->field_name[k]);
+            sb_printf(&b, "        </Attribute>\n");
+        }
+        sb_printf(&b, "      </Grid>\n");
+    }
+    sb_printf(&b, "    </Grid>\n  </Domain>\n</Xdmf>\n");
+    return sb_take(&b);
+}
+
+static sph_status series_write(const io_series *s, const char *dir, const char *name,
+                               sph_error *err)
+{
+    char file[512], path[IO_PATH_MAX];
+    int k = snprintf(file, sizeof file, "%s.xdmf", name);
+    if (k < 0 || (size_t)k >= sizeof file || !io_join_path(path, sizeof path, dir, file))
+        return err_set(err, SPH_ERR_INPUT, "series path too long: %s/%s", dir ? dir : "", name);
+    char *text = series_xml(s, name);
+    if (!text)
+        return err_set(err, SPH_ERR_RUNTIME, "out of memory writing %s", path);
+    sph_status st = io_write_text_atomic(path, text, err);
+    free(text);
+    return st;
+}
+
+static int series_reserve(io_series *s, int need)
+{
+    if (need <= s->cap)
+        return 1;
+    int cap = s->cap < 16 ? 16 : s->cap;
+    while (cap < need) {
+        if (cap > INT32_MAX / 2)
+            return 0;
+        cap *= 2;
+    }
+    size_t bytes;
+    if (!size_mul((size_t)cap, sizeof *s->e, &bytes))
+        return 0;
+    io_series_entry *e = realloc(s->e, bytes);
+    if (!e)
+        return 0;
+    s->e = e;
+    s->cap = cap;
+    return 1;
+}
+
+sph_status io_series_add(io_series *s, const char *dir, const char *name, double time, long step,
+                         size_t n, const char *file, sph_error *err)
+{
+    if (!file || strlen(file) >= sizeof s->e[0].file)
+        return err_set(err, SPH_ERR_INPUT, "snapshot name too long for the series: %s",
+                       file ? file : "(null)");
+    if (s->dim == 0 || s->nfields == 0) {
+        char path[IO_PATH_MAX];
+        int ok = io_join_path(path, sizeof path, dir, file) && series_describe_from(s, path);
+        if (!ok && s->dim == 0)
+            return err_set(err, SPH_ERR_RUNTIME,
+                           "cannot read the dimension and fields for the series from %s/%s",
+                           dir ? dir : ".", file);
+    }
+    int keep = 0;
+    while (keep < s->count && s->e[keep].step < step)
+        keep++;
+    s->count = keep;
+    if (!series_reserve(s, s->count + 1))
+        return err_set(err, SPH_ERR_RUNTIME, "out of memory growing the series %s", name);
+    io_series_entry *e = &s->e[s->count++];
+    memset(e, 0, sizeof *e);
+    e->time = time;
+    e->step = step;
+    e->n = n;
+    snprintf(e->file, sizeof e->file, "%s", file);
+    return series_write(s, dir, name, err);
+}
+
+void io_series_free(io_series *s)
+{
+    free(s->e);
+    s->e = NULL;
+    s->count = s->cap = 0;
+}
+
+static int entry_cmp(const void *a, const void *b)
+{
+    long x = ((const io_series_entry *)a)->step, y = ((const io_series_entry *)b)->step;
+    return (x > y) - (x < y);
+}
+
+/* <name>_<6 or more digits>.h5 -> step; -1 otherwise. */
+static long parse_snapshot_name(const char *file, const char *name)
+{
+    size_t ln = strlen(name);
+    if (strncmp(file, name, ln) != 0 || file[ln] != '_')
+        return -1;
+    const char *p = file + ln + 1, *q = p;
+    while (*q >= '0' && *q <= '9')
+        q++;
+    if (q - p < 6 || q - p > 18 || strcmp(q, ".h5") != 0)
+        return -1;
+    return strtol(p, NULL, 10);
+}
+
+sph_status io_series_scan(io_series *s, const char *dir, const char *name, long max_step,
+                          sph_error *err)
+{
+    const char *d = dir && dir[0] ? dir : ".";
+    DIR *dp = opendir(d);
+    if (!dp)
+        return err_set(err, SPH_ERR_INPUT, "cannot list %s: %s", d, strerror(errno));
+    s->count = 0;
+    sph_status st = SPH_OK;
+    io_h5_quiet q;
+    io_h5_quiet_begin(&q);
+    struct dirent *de;
+    while ((de = readdir(dp))) {
+        long step = parse_snapshot_name(de->d_name, name);
+        if (step < 0 || step > max_step || strlen(de->d_name) >= sizeof s->e[0].file)
+            continue;
+        char path[IO_PATH_MAX];
+        if (!io_join_path(path, sizeof path, dir, de->d_name))
+            continue;
+        hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+        if (f < 0)
+            continue;
+        double time = 0;
+        int64_t count = -1;
+        int ok = io_h5_get_num_attr(f, "time", H5T_NATIVE_DOUBLE, &time) &&
+                 io_h5_get_num_attr(f, "particle_count", H5T_NATIVE_INT64, &count) && count >= 0;
+        H5Fclose(f);
+        if (!ok)
+            continue;
+        if (!series_reserve(s, s->count + 1)) {
+            st = err_set(err, SPH_ERR_RUNTIME, "out of memory scanning %s", d);
+            break;
+        }
+        io_series_entry *e = &s->e[s->count++];
+        memset(e, 0, sizeof *e);
+        e->time = time;
+        e->step = step;
+        e->n = (size_t)count;
+        snprintf(e->file, sizeof e->file, "%s", de->d_name);
+    }
+    io_h5_quiet_end(&q);
+    closedir(dp);
+    if (st != SPH_OK)
+        return st;
+    qsort(s->e, (size_t)s->count, sizeof *s->e, entry_cmp);
+    if (s->count > 0 && (s->dim == 0 || s->nfields == 0)) {
+        char path[IO_PATH_MAX];
+        if (io_join_path(path, sizeof path, dir, s->e[0].file))
+            series_describe_from(s, path);
+    }
+    return SPH_OK;
+}

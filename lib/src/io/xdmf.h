@@ -1,0 +1,65 @@
+/* xdmf: the time series over the snapshots, <name>.xdmf, that lets ParaView open every
+ * output time of a run as one data set.
+ *
+ * Invariants:
+ * - The XDMF file is rewritten whole after each snapshot: one Polyvertex grid per snapshot in
+ *   a temporal collection, relative paths, Precision="8" on 8-byte items, an explicit
+ *   connectivity DataItem, one <Time Value=...> per grid, GeometryType XY in 2D.
+ * - The XDMF text is generated from the io_series only (no reading back or patching of a
+ *   previous xdmf), with relative paths, so a directory of outputs can be moved as a whole.
+ * - The file is written under "<final>.tmp" and renamed (io_write_text_atomic, files.h).
+ * - No exit, no abort, no global mutable state; HDF5's error printing is silenced while a
+ *   snapshot is read for the series. */
+#ifndef SPH_IO_XDMF_H
+#define SPH_IO_XDMF_H
+
+#include <stddef.h>
+
+#include "base/common.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct io_series_entry {
+    double time;
+    long step;
+    size_t n;
+    char file[256]; /* relative to the xdmf's directory */
+} io_series_entry;
+
+typedef struct io_series {
+    int dim;
+    int count, cap;
+    io_series_entry *e;
+    /* attributes written for every grid: name, ncomp, 'd'/'l'/'b' */
+    int nfields;
+    char field_name[32][32];
+    int field_ncomp[32];
+    char field_type[32];
+} io_series;
+
+/* Record a snapshot and rewrite <dir>/<name>.xdmf whole (temp + rename).
+ * - Entries with step >= `step` are dropped first (a restarted run re-adds later steps), so
+ *   the series stays sorted by step.
+ * - s->dim == 0 or s->nfields == 0: taken from the snapshot <dir>/<file> (its "dimension"
+ *   attribute; every /particles dataset except position and index, in name order).
+ *   Otherwise the caller's list is used as is and the file is not opened.
+ * - Geometry reads /particles/position with s->dim components (XY in 2D, XYZ in 3D);
+ *   connectivity is /particles/index. Attributes: ncomp 1 Scalar, ncomp == dim Vector,
+ *   6 Tensor6, 9 Tensor, anything else Matrix. */
+sph_status io_series_add(io_series *s, const char *dir, const char *name, double time, long step,
+                         size_t n, const char *file, sph_error *err);
+void io_series_free(io_series *s);
+/* Rebuild a series from the snapshots <dir>/<name>_*.h5 with step <= max_step (on restart,
+ * so the continued run's xdmf lists earlier snapshots too). Missing files are skipped.
+ * Only names <name>_<6 or more digits>.h5 count; unreadable ones are skipped; entries are
+ * sorted by step; the xdmf itself is rewritten by the next io_series_add. dim and the field
+ * list are filled from the first snapshot when zero (as in io_series_add). */
+sph_status io_series_scan(io_series *s, const char *dir, const char *name, long max_step,
+                          sph_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
