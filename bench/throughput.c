@@ -38,6 +38,7 @@
 
 #include "base/comm.h"
 #include "state.h"
+#include "step/rates.h"
 #include "sph/sph.h"
 
 /* Row ranges cells_neighbour_ranges may write (its stencil depends on the cell size). */

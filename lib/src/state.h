@@ -23,7 +23,9 @@
 #define SPH_STATE_H
 
 #include "base/common.h"
-#include "io.h"
+#include "io/energy_log.h"
+#include "io/snapshot.h"
+#include "io/xdmf.h"
 #include "particles/cells.h"
 #include "particles/decomp.h"
 #include "particles/fields.h"

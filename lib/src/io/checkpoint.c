@@ -1,36 +1,15 @@
 /* checkpoint: see checkpoint.h. */
 #include "io/checkpoint.h"
 
-#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "base/comm.h"
+#include "io/files.h"
 #include "integrators/integrator.h"
 #include "scene.h"
 #include "step/rates.h"
-
-static sph_status make_dir(sph_sim *sim, const char *dir)
-{
-    if (!dir || !*dir)
-        return SPH_OK;
-    char buf[1024];
-    snprintf(buf, sizeof buf, "%s", dir);
-    for (char *p = buf + 1; *p; p++)
-        if (*p == '/') {
-            *p = '\0';
-            if (mkdir(buf, 0755) != 0 && errno != EEXIST)
-                return err_set(&sim->err, SPH_ERR_RUNTIME, "cannot create directory %s: %s", buf,
-                               strerror(errno));
-            *p = '/';
-        }
-    if (mkdir(buf, 0755) != 0 && errno != EEXIST)
-        return err_set(&sim->err, SPH_ERR_RUNTIME, "cannot create directory %s: %s", buf,
-                       strerror(errno));
-    return SPH_OK;
-}
 
 /* The resolved scene without its provenance comments: what a snapshot stores, so that a run
  * restarted from it stores the very same text again (the comments would name the snapshot
@@ -213,7 +192,7 @@ sph_status checkpoint_open_outputs(sph_sim *sim, int append)
              *sim->out.out_dir ? "/" : "", sim->sc.name);
     if (!sim->out.opt.write_outputs || sim->dc.rank != 0)
         return SPH_OK;
-    sph_status st = make_dir(sim, sim->out.out_dir);
+    sph_status st = io_make_dirs(sim->out.out_dir, &sim->err);
     if (st != SPH_OK)
         return st;
     snprintf(sim->out.xdmf_path, sizeof sim->out.xdmf_path, "%s%s%s.xdmf", sim->out.out_dir,

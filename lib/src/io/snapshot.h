@@ -1,4 +1,5 @@
-/* io: HDF5 snapshots, the XDMF time series over them, and the per-step energy CSV.
+/* snapshot: one self-describing HDF5 file per output time, made from the field registry and
+ * a little metadata (io_meta), read back for a restart, and described for `sph info`.
  *
  * Invariants:
  * - A snapshot holds every field of the registry flagged OUTPUT or RESTART under
@@ -6,21 +7,22 @@
  *   /particles/index (0..N-1, int64) for XDMF connectivity, and root attributes: time, step,
  *   dt, dimension, scene_name, scene_text, version, particle_count, and every io_attr the
  *   caller passes (restart state).
- * - Files are written under "<final>.tmp" and renamed when complete and closed, so a killed
- *   run never leaves a torn snapshot or series file.
+ * - The writer iterates the registry (fields flagged OUTPUT or RESTART); it keeps no list of
+ *   its own. The reader checks every RESTART field (presence, type, shape) before it touches
+ *   the registry.
+ * - A snapshot is written under "<final>.tmp" and committed by io_commit_tmp (files.h).
  * - With several ranks and parallel HDF5 a snapshot is written by all ranks into one file
  *   (io_write_snapshot_parallel); its content (datasets, shapes, attributes, row order) is
  *   that of the one-rank file. io never names MPI: the MPI-IO property lists are set in
  *   comm. Reading needs no MPI: every reader opens the whole file with the default driver.
- * - The XDMF file is rewritten whole after each snapshot: one Polyvertex grid per snapshot in
- *   a temporal collection, relative paths, Precision="8" on 8-byte items, an explicit
- *   connectivity DataItem, one <Time Value=...> per grid, GeometryType XY in 2D.
- * - io functions never exit; HDF5's own error printing is silenced and failures are reported
- *   with the HDF5 call and file that failed. */
-#ifndef SPH_IO_H
-#define SPH_IO_H
+ * - io functions never exit or abort and keep no global mutable state; HDF5's own error
+ *   printing is silenced for the duration of each call and restored afterwards, and
+ *   failures are reported with the HDF5 call and file that failed:
+ *   "HDF5 H5Fcreate failed on X: ...". */
+#ifndef SPH_IO_SNAPSHOT_H
+#define SPH_IO_SNAPSHOT_H
 
-#include <stdio.h>
+#include <stdint.h>
 
 #include "base/common.h"
 #include "particles/fields.h"
@@ -102,75 +104,6 @@ sph_status io_read_snapshot(const char *path, fields_registry *r, io_meta *m, ch
 /* Text header of a snapshot for `sph info`: time, step, particles, dimension, scene name,
  * version, datasets with shapes and units. malloc'ed into *out. */
 sph_status io_snapshot_info(const char *path, char **out, sph_error *err);
-
-/* The time series. */
-typedef struct io_series_entry {
-    double time;
-    long step;
-    size_t n;
-    char file[256]; /* relative to the xdmf's directory */
-} io_series_entry;
-
-typedef struct io_series {
-    int dim;
-    int count, cap;
-    io_series_entry *e;
-    /* attributes written for every grid: name, ncomp, 'd'/'l'/'b' */
-    int nfields;
-    char field_name[32][32];
-    int field_ncomp[32];
-    char field_type[32];
-} io_series;
-
-/* Record a snapshot and rewrite <dir>/<name>.xdmf whole (temp + rename).
- * - Entries with step >= `step` are dropped first (a restarted run re-adds later steps), so
- *   the series stays sorted by step.
- * - s->dim == 0 or s->nfields == 0: taken from the snapshot <dir>/<file> (its "dimension"
- *   attribute; every /particles dataset except position and index, in name order).
- *   Otherwise the caller's list is used as is and the file is not opened.
- * - Geometry reads /particles/position with s->dim components (XY in 2D, XYZ in 3D);
- *   connectivity is /particles/index. Attributes: ncomp 1 Scalar, ncomp == dim Vector,
- *   6 Tensor6, 9 Tensor, anything else Matrix. */
-sph_status io_series_add(io_series *s, const char *dir, const char *name, double time, long step,
-                         size_t n, const char *file, sph_error *err);
-void io_series_free(io_series *s);
-/* Rebuild a series from the snapshots <dir>/<name>_*.h5 with step <= max_step (on restart,
- * so the continued run's xdmf lists earlier snapshots too). Missing files are skipped.
- * Only names <name>_<6 or more digits>.h5 count; unreadable ones are skipped; entries are
- * sorted by step; the xdmf itself is rewritten by the next io_series_add. dim and the field
- * list are filled from the first snapshot when zero (as in io_series_add). */
-sph_status io_series_scan(io_series *s, const char *dir, const char *name, long max_step,
-                          sph_error *err);
-
-/* Energy log: <dir>/<name>_energy.csv. Header first, the one line
- *   step,time,dt,kinetic,potential,internal,total,wall_loss,alpha_mean,alpha_min,
- *   alpha_clamped_fraction,carry_left,forced_work,particles,ranks,imbalance,wall_seconds
- * (units are documented in the README, not in the file). Values are printed with %.17g so
- * they read back bit-exactly; every line is flushed. On restart (append = 1) lines with
- * step >= first_step are dropped (file rewritten through a temp file) and new ones appended;
- * a missing file is created. */
-typedef struct io_energy_row {
-    long step;
-    double time, dt, kinetic, potential, internal, total, wall_loss, alpha_mean, alpha_min,
-        alpha_clamped_fraction, carry_left, forced_work;
-    size_t particles;
-    int ranks;        /* MPI ranks */
-    double imbalance; /* max / mean particles per rank */
-    double wall_seconds;
-} io_energy_row;
-
-typedef struct io_energy_log {
-    FILE *fp;
-    char path[1024];
-} io_energy_log;
-
-sph_status io_energy_open(io_energy_log *log, const char *dir, const char *name, int append,
-                          long first_step, sph_error *err);
-sph_status io_energy_write(io_energy_log *log, const io_energy_row *row, sph_error *err);
-void io_energy_close(io_energy_log *log);
-
-/* Write a text file atomically (temp + rename): used for <name>_used.yaml. */
-sph_status io_write_text_atomic(const char *path, const char *text, sph_error *err);
 
 #ifdef __cplusplus
 }
