@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "scene.h"
+#include "scene/scene.h"
 #include "test_util.h"
 
-// Defined in scene.c next to the key table (the README's table is generated from it).
+// Defined in scene/keys.c next to the key table (the README's table is generated from it).
 
 namespace {
 

@@ -1,0 +1,335 @@
+/* scene/check: scene_finalize, the checks across keys that no single key's reader can make
+ * (boxes inside the domain and on the fluid side of every wall plane, stop after start, the
+ * scheme's keys against each other) and the derived values (h, h_factor, floor point,
+ * sound speed).
+ *
+ * Invariants:
+ * - scene_finalize is idempotent and follows later overrides: derived values are recomputed
+ *   from what was given (kept in scene_priv), never from an earlier derived value.
+ * - Checks run in a fixed order and the first failure is reported, naming the key where it
+ *   was set: "FILE:LINE: key 'a.b': ..." or "--set a.b: ...".
+ * - What belongs to one scheme is in a function marked "scheme hook", each called from one
+ *   place; everything else applies to every scheme. */
+#include "scene/scene.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "scene/keys.h"
+
+/* A failure of a check across keys, named where key `path` was set (pp), or at line 1 of
+ * the file when it came from a default. */
+#ifdef __GNUC__
+__attribute__((format(printf, 5, 6)))
+#endif
+static sph_status fail_at(const scene *s, const prov *pp, const char *path, sph_error *err,
+                          const char *fmt, ...)
+{
+    char what[SPH_ERRMSG_LEN];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(what, sizeof what, fmt, ap);
+    va_end(ap);
+    if (pp && pp->src == SRC_SET)
+        return err_set(err, SPH_ERR_INPUT, "--set %s: %s", path, what);
+    if (pp && pp->src == SRC_FILE)
+        return err_set(err, SPH_ERR_INPUT, "%s:%d: key '%s': %s", s->file, pp->line, path, what);
+    return err_set(err, SPH_ERR_INPUT, "%s:1: key '%s': %s", s->file, path, what);
+}
+
+static const char axis_name[3] = {'x', 'y', 'z'};
+
+/* A block or emitter box: lo < hi, inside the domain, on the fluid side of every plane. */
+static sph_status check_box(const scene *s, const scene_priv *pv, const list_def *L,
+                            const char *lpath, int k, const scene_box *b, sph_error *err)
+{
+    const prov *plo = &pv->item[L->id][k][find_item_key(L, "lo")];
+    const prov *phi = &pv->item[L->id][k][find_item_key(L, "hi")];
+    char path[128], x[40], y[40];
+    for (int a = 0; a < s->dim; a++) {
+        double ext = s->domain.hi[a] - s->domain.lo[a];
+        double tol = 1e-9 * ext; /* a box given as the domain edge must not fail by rounding */
+        fmt_num(x, sizeof x, b->hi[a]);
+        fmt_num(y, sizeof y, b->lo[a]);
+        if (!(b->lo[a] < b->hi[a])) {
+            snprintf(path, sizeof path, "%s.%d.hi", lpath, k);
+            return fail_at(s, phi, path, err, "component %c: hi %s is not above lo %s",
+                           axis_name[a], x, y);
+        }
+        if (b->lo[a] < s->domain.lo[a] - tol) {
+            snprintf(path, sizeof path, "%s.%d.lo", lpath, k);
+            fmt_num(x, sizeof x, s->domain.lo[a]);
+            return fail_at(s, plo, path, err,
+                           "component %c: lo %s lies outside the domain (domain.lo %c = %s)",
+                           axis_name[a], y, axis_name[a], x);
+        }
+        if (b->hi[a] > s->domain.hi[a] + tol) {
+            snprintf(path, sizeof path, "%s.%d.hi", lpath, k);
+            fmt_num(y, sizeof y, s->domain.hi[a]);
+            return fail_at(s, phi, path, err,
+                           "component %c: hi %s lies outside the domain (domain.hi %c = %s)",
+                           axis_name[a], x, axis_name[a], y);
+        }
+    }
+    double diag = 0.0;
+    for (int a = 0; a < s->dim; a++)
+        diag += (s->domain.hi[a] - s->domain.lo[a]) * (s->domain.hi[a] - s->domain.lo[a]);
+    double tol = 1e-9 * sqrt(diag);
+    for (int p = 0; p < s->nplanes; p++) {
+        const scene_plane *pl = &s->planes[p];
+        for (int corner = 0; corner < (1 << s->dim); corner++) {
+            double cpos[3] = {0.0, 0.0, 0.0}, dist = 0.0;
+            for (int a = 0; a < s->dim; a++) {
+                cpos[a] = (corner >> a & 1) ? b->hi[a] : b->lo[a];
+                dist += (cpos[a] - pl->point[a]) * pl->normal[a];
+            }
+            if (dist < -tol) {
+                char cs[128];
+                fmt_vec(cs, sizeof cs, cpos, s->dim);
+                snprintf(path, sizeof path, "%s.%d", lpath, k);
+                return fail_at(s, plo, path, err,
+                               "the %s's corner %s lies behind wall plane walls.planes.%d "
+                               "(outside its fluid side)",
+                               L->item_what, cs, p);
+            }
+        }
+    }
+    return SPH_OK;
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* Scheme hooks                                                                           */
+
+/* scheme hook: the default of kernel.h_factor. The wcsph kernels (Wendland C2, cubic
+ * spline) reach 2h, the graphics scheme's Müller kernels h: both defaults give a similar
+ * number of neighbours. */
+static double scheme_default_h_factor(const scene *s)
+{
+    return s->scheme == SCHEME_WCSPH ? 1.3 : 2.0;
+}
+
+/* scheme hook: wcsph sums with one kernel, and only the compactly supported 2h kernels. */
+static sph_status wcsph_check_kernel(const scene *s, const scene_priv *pv, sph_error *err)
+{
+    if (s->scheme == SCHEME_WCSPH && s->k_scheme != KERNEL_WENDLAND &&
+        s->k_scheme != KERNEL_CUBIC)
+        return fail_at(s, &pv->top[find_top("scheme.kernel")], "scheme.kernel", err,
+                       "kernel '%s' is not one the wcsph scheme supports (wendland_c2, "
+                       "cubic_spline)",
+                       kernel_names[s->k_scheme]);
+    return SPH_OK;
+}
+
+/* scheme hook: only wcsph has boundary particles; graphics collides with the walls. */
+static sph_status check_wall_particles_scheme(const scene *s, const scene_priv *pv,
+                                              sph_error *err)
+{
+    if (s->scheme != SCHEME_WCSPH && s->wall_particles != WALLP_NONE)
+        return fail_at(s, &pv->top[find_top("boundary.particles")], "boundary.particles", err,
+                       "boundary particles need scheme.name: wcsph (the graphics scheme "
+                       "uses geometric collisions)");
+    return SPH_OK;
+}
+
+/* scheme hook: a hydrostatic start sets densities only wcsph's continuity equation keeps. */
+static sph_status check_hydrostatic_start_scheme(const scene *s, const scene_priv *pv,
+                                                 sph_error *err)
+{
+    if (s->hydrostatic_start &&
+        !(s->scheme == SCHEME_WCSPH && s->density == DENSITY_CONTINUITY))
+        return fail_at(s, &pv->top[find_top("scheme.hydrostatic_start")],
+                       "scheme.hydrostatic_start", err,
+                       "needs scheme.name: wcsph with scheme.density: continuity (a summed "
+                       "density follows the positions)");
+    return SPH_OK;
+}
+
+/* scheme hook: wcsph's Tait EOS divides by rho_0. */
+static sph_status wcsph_check_rest_density(const scene *s, const scene_priv *pv,
+                                           sph_error *err)
+{
+    if (s->scheme == SCHEME_WCSPH && !(s->rest_density > 0.0))
+        return fail_at(s, &pv->top[find_top("fluid.rest_density")], "fluid.rest_density", err,
+                       "the wcsph scheme's Tait EOS needs rho_0 > 0");
+    return SPH_OK;
+}
+
+/* scheme hook: wcsph needs c_0 > 0 (given, or derived by derive_sound_speed). */
+static sph_status wcsph_check_sound_speed(const scene *s, const scene_priv *pv,
+                                          sph_error *err)
+{
+    if (s->scheme == SCHEME_WCSPH && !(pv->c0_given > 0.0) && !(s->sound_speed > 0.0))
+        return fail_at(s, &pv->top[find_top("scheme.sound_speed")], "scheme.sound_speed", err,
+                       "cannot be derived (no gravity and no initial velocity): give c_0");
+    return SPH_OK;
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* Checks and derived values of every scheme                                              */
+
+/* scheme.sound_speed when not given: 10 x the expected top speed, the free-fall speed from
+ * the highest fluid or the fastest initial velocity. Derived for every scheme (the dump
+ * shows it), used by wcsph. */
+static void derive_sound_speed(scene *s, const scene_priv *pv)
+{
+    if (pv->c0_given > 0.0)
+        return;
+    double g2 = 0.0, vmax = 0.0, hmax = 0.0;
+    for (int a = 0; a < s->dim; a++)
+        g2 += s->gravity[a] * s->gravity[a];
+    const double g = sqrt(g2);
+    for (int k = 0; k < s->nblocks + s->nemitters; k++) {
+        const scene_box *b = k < s->nblocks ? &s->blocks[k].box : &s->emitters[k - s->nblocks].box;
+        const double *v = k < s->nblocks ? s->blocks[k].velocity
+                                         : s->emitters[k - s->nblocks].velocity;
+        double vv = 0.0, top = 0.0;
+        for (int a = 0; a < s->dim; a++) {
+            vv += v[a] * v[a];
+            /* the box corner highest against gravity */
+            double up = g > 0.0 ? -s->gravity[a] / g : 0.0;
+            top += ((up > 0.0 ? b->hi[a] : b->lo[a]) - s->floor_point[a]) * up;
+        }
+        vmax = sqrt(vv) > vmax ? sqrt(vv) : vmax;
+        hmax = top > hmax ? top : hmax;
+    }
+    double vff = sqrt(2.0 * g * hmax);
+    s->sound_speed = 10.0 * (vff > vmax ? vff : vmax);
+}
+
+static sph_status check_obstacles_have_particles(const scene *s, const scene_priv *pv,
+                                                 sph_error *err)
+{
+    if (s->nobstacles > 0 && s->wall_particles == WALLP_NONE)
+        return fail_at(s, &pv->item[LIST_OBSTACLES][0][0], "boundary.obstacles", err,
+                       "obstacles are made of wall particles: set boundary.particles to "
+                       "dynamic or adami");
+    return SPH_OK;
+}
+
+/* The scheme's keys against each other; the derived sound speed. The order of the checks
+ * decides which error a scene with several is told about first. */
+static sph_status check_scheme(scene *s, const scene_priv *pv, sph_error *err)
+{
+    sph_status st;
+    if ((st = wcsph_check_kernel(s, pv, err)) || (st = check_wall_particles_scheme(s, pv, err)) ||
+        (st = check_obstacles_have_particles(s, pv, err)) ||
+        (st = check_hydrostatic_start_scheme(s, pv, err)) ||
+        (st = wcsph_check_rest_density(s, pv, err)))
+        return st;
+    derive_sound_speed(s, pv);
+    return wcsph_check_sound_speed(s, pv, err);
+}
+
+static sph_status check_domain(const scene *s, const scene_priv *pv, sph_error *err)
+{
+    char x[40], y[40];
+    for (int a = 0; a < s->dim; a++)
+        if (!(s->domain.lo[a] < s->domain.hi[a])) {
+            fmt_num(x, sizeof x, s->domain.hi[a]);
+            fmt_num(y, sizeof y, s->domain.lo[a]);
+            return fail_at(s, &pv->top[find_top("domain.hi")], "domain.hi", err,
+                           "component %c: hi %s is not above domain.lo %s", axis_name[a], x, y);
+        }
+    return SPH_OK;
+}
+
+/* Normalise plane normals. A normal already of unit length is left alone so that
+ * finalizing twice, or finalizing a re-read dump, gives the same bits. */
+static sph_status normalise_planes(scene *s, const scene_priv *pv, sph_error *err)
+{
+    char path[128];
+    for (int p = 0; p < s->nplanes; p++) {
+        double *nv = s->planes[p].normal, len2 = 0.0;
+        for (int a = 0; a < s->dim; a++)
+            len2 += nv[a] * nv[a];
+        double len = sqrt(len2);
+        if (!(len > 0.0)) {
+            snprintf(path, sizeof path, "walls.planes.%d.normal", p);
+            return fail_at(s, &pv->item[LIST_PLANES][p][find_item_key(&plane_list, "normal")],
+                           path, err, "the normal has zero length");
+        }
+        if (fabs(len - 1.0) > 4e-16)
+            for (int a = 0; a < s->dim; a++)
+                nv[a] /= len;
+    }
+    return SPH_OK;
+}
+
+/* A scheduled item's stop time above its start ("value X is not above start Y" + tail). */
+static sph_status check_stop(const scene *s, const scene_priv *pv, const list_def *L,
+                             const char *lpath, int k, double start, double stop,
+                             const char *tail, sph_error *err)
+{
+    char x[40], y[40], path[128];
+    if (stop > start)
+        return SPH_OK;
+    snprintf(path, sizeof path, "%s.%d.stop", lpath, k);
+    fmt_num(x, sizeof x, stop);
+    fmt_num(y, sizeof y, start);
+    return fail_at(s, &pv->item[L->id][k][find_item_key(L, "stop")], path, err,
+                   "value %s is not above start %s%s", x, y, tail);
+}
+
+/* Blocks and emitters in the domain, emitters that stop after they start, some fluid. */
+static sph_status check_fluid(const scene *s, const scene_priv *pv, sph_error *err)
+{
+    sph_status st;
+    for (int k = 0; k < s->nblocks; k++)
+        if ((st = check_box(s, pv, &block_list, "fluid.blocks", k, &s->blocks[k].box, err)))
+            return st;
+    for (int k = 0; k < s->nemitters; k++) {
+        const scene_emitter *e = &s->emitters[k];
+        if ((st = check_box(s, pv, &emitter_list, "fluid.emitters", k, &e->box, err)))
+            return st;
+        if (e->stop >= 0.0 &&
+            (st = check_stop(s, pv, &emitter_list, "fluid.emitters", k, e->start, e->stop,
+                             " (use a negative stop for never)", err)))
+            return st;
+    }
+    if (s->nblocks + s->nemitters == 0) {
+        int sec = find_section("fluid");
+        prov pp = {SRC_FILE, pv->section_line[sec] ? pv->section_line[sec] : 1};
+        return fail_at(s, &pp, "fluid.blocks", err,
+                       "the scene has no fluid: give at least one block (fluid.blocks) or "
+                       "emitter (fluid.emitters)");
+    }
+    return SPH_OK;
+}
+
+/* Derived values, recomputed from what was given so that finalize stays idempotent and
+ * follows later overrides. */
+static void derive_lengths(scene *s, const scene_priv *pv)
+{
+    if (pv->top[find_top("kernel.h_factor")].src == SRC_DEFAULT)
+        s->h_factor = scheme_default_h_factor(s);
+    s->h = pv->h_given > 0.0 ? pv->h_given : s->h_factor * s->spacing;
+    if (pv->top[find_top("energy.floor_point")].src == SRC_DEFAULT)
+        for (int a = 0; a < 3; a++)
+            s->floor_point[a] = a < s->dim ? s->domain.lo[a] : 0.0;
+}
+
+sph_status scene_finalize(scene *s, sph_error *err)
+{
+    scene_priv *pv = s->priv;
+    sph_status st;
+    if (!pv)
+        return err_set(err, SPH_ERR_INPUT, "no scene is loaded");
+    if ((st = check_required(s, pv, s->file, err)) || (st = check_domain(s, pv, err)) ||
+        (st = normalise_planes(s, pv, err)) || (st = check_fluid(s, pv, err)))
+        return st;
+    for (int k = 0; k < s->nforces; k++)
+        if ((st = check_stop(s, pv, &force_list, "physics.forces", k, s->forces[k].start,
+                             s->forces[k].stop, "", err)))
+            return st;
+    for (int k = 0; k < s->nobstacles; k++)
+        if ((st = check_box(s, pv, &obstacle_list, "boundary.obstacles", k, &s->obstacles[k],
+                            err)))
+            return st;
+    derive_lengths(s, pv);
+    if ((st = check_scheme(s, pv, err)))
+        return st;
+    s->alpha_clamp_tol = 1e-9;
+    return SPH_OK;
+}

@@ -1,0 +1,512 @@
+/* scene/keys: the one key table of the scene description (see keys.h) and the README's
+ * Markdown table generated from it (scene_keys_markdown).
+ *
+ * Invariants:
+ * - Every key, list item key and section is described here and nowhere else: parsing,
+ *   --set, the dump and drivers/scenes/README.md (a test keeps it equal to
+ *   scene_keys_markdown()) all come from these tables.
+ * - The order of top_keys (grouped by the sections in sections[] order) is the order of the
+ *   dump and of the README.
+ * - Nothing here is mutable. */
+#include "scene/keys.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "base/strbuf.h"
+
+/* ------------------------------------------------------------------------------------ */
+/* The tables                                                                             */
+
+#define AT(type, m) .off = offsetof(type, m), .size = sizeof(((type *)0)->m)
+#define GE(v) .min = (v), .min_kind = LIM_INCL
+#define GT(v) .min = (v), .min_kind = LIM_EXCL
+#define LE(v) .max = (v), .max_kind = LIM_INCL
+#define LT(v) .max = (v), .max_kind = LIM_EXCL
+#define ZERO_VEC .def = "[0, 0, 0]", .def2 = "[0, 0]", .def_doc = "zero"
+
+const char *const kernel_names[] = {"poly6", "spiky", "viscosity", "lucy",
+                                    "cubic_spline", "wendland_c2", NULL};
+static const char *const axis_names[] = {"auto", "x", "y", "z", NULL};
+const char *const integrator_names[] = {"euler", "modified-euler", "midpoint", "rk4",
+                                        "leapfrog", "energy-bounded", NULL};
+const char *const scheme_names[] = {"graphics", "wcsph", NULL};
+static const char *const density_names[] = {"continuity", "summation", NULL};
+static const char *const wallp_names[] = {"none", "dynamic", "adami", NULL};
+static const char *const field_names[] = {
+    "position", "velocity", "density", "pressure", "mass", "id", "alpha", "internal_energy",
+    "colour", "normal", "surface", "acceleration", "neighbours", "boundary", NULL};
+_Static_assert(sizeof scheme_names / sizeof scheme_names[0] == SCHEME_COUNT + 1, "schemes");
+_Static_assert(sizeof density_names / sizeof density_names[0] == DENSITY_COUNT + 1, "density");
+_Static_assert(sizeof wallp_names / sizeof wallp_names[0] == WALLP_COUNT + 1, "walls");
+_Static_assert(sizeof kernel_names / sizeof kernel_names[0] == KERNEL_COUNT + 1, "kernels");
+_Static_assert(sizeof integrator_names / sizeof integrator_names[0] == INTEG_COUNT + 1,
+               "integrators");
+
+static const key_def plane_keys[] = {
+    {.path = "point", .type = KT_VEC, .flags = KF_REQ, .unit = "m",
+     .doc = "a point on the wall plane", AT(scene_plane, point)},
+    {.path = "normal", .type = KT_VEC, .flags = KF_REQ, .unit = "1",
+     .doc = "normal pointing to the fluid side (where (x - point) . normal >= 0); normalised "
+            "on load, must not be zero",
+     AT(scene_plane, normal)},
+    {.path = "restitution", .type = KT_DOUBLE, .def = "0.01", GE(0), LE(1), .unit = "1",
+     .doc = "lambda of the collision response v - (1 + lambda)(v . n) n (4.12)",
+     AT(scene_plane, restitution)},
+};
+
+static const key_def block_keys[] = {
+    {.path = "lo", .type = KT_VEC, .flags = KF_REQ, .unit = "m",
+     .doc = "lower corner of the box filled with fluid (inside the domain)",
+     AT(scene_block, box.lo)},
+    {.path = "hi", .type = KT_VEC, .flags = KF_REQ, .unit = "m",
+     .doc = "upper corner (each component above lo, inside the domain)", AT(scene_block, box.hi)},
+    {.path = "spacing", .type = KT_DOUBLE, .def = "0", GE(0), .unit = "m",
+     .doc = "lattice spacing of this block; 0 = fluid.spacing", AT(scene_block, spacing)},
+    {.path = "velocity", .type = KT_VEC, ZERO_VEC, .unit = "m/s",
+     .doc = "initial velocity of the block's particles", AT(scene_block, velocity)},
+};
+
+static const key_def obstacle_keys[] = {
+    {.path = "lo", .type = KT_VEC, .flags = KF_REQ, .unit = "m",
+     .doc = "lower corner of the solid box (inside the domain)", AT(scene_box, lo)},
+    {.path = "hi", .type = KT_VEC, .flags = KF_REQ, .unit = "m",
+     .doc = "upper corner (each component above lo, inside the domain)", AT(scene_box, hi)},
+};
+
+static const key_def emitter_keys[] = {
+    {.path = "lo", .type = KT_VEC, .flags = KF_REQ, .unit = "m",
+     .doc = "lower corner of the box where new particles appear (inside the domain)",
+     AT(scene_emitter, box.lo)},
+    {.path = "hi", .type = KT_VEC, .flags = KF_REQ, .unit = "m",
+     .doc = "upper corner (each component above lo, inside the domain)",
+     AT(scene_emitter, box.hi)},
+    {.path = "spacing", .type = KT_DOUBLE, .def = "0", GE(0), .unit = "m",
+     .doc = "lattice spacing of new particles; 0 = fluid.spacing", AT(scene_emitter, spacing)},
+    {.path = "velocity", .type = KT_VEC, ZERO_VEC, .unit = "m/s",
+     .doc = "velocity of new particles", AT(scene_emitter, velocity)},
+    {.path = "rate", .type = KT_DOUBLE, .flags = KF_REQ, GT(0), .unit = "1/s",
+     .doc = "particles added per second", AT(scene_emitter, rate)},
+    {.path = "start", .type = KT_DOUBLE, .def = "0", GE(0), .unit = "s",
+     .doc = "time the emitter starts", AT(scene_emitter, start)},
+    {.path = "stop", .type = KT_DOUBLE, .def = "-1", .unit = "s",
+     .doc = "time the emitter stops (after start); negative = never", AT(scene_emitter, stop)},
+};
+
+static const key_def force_keys[] = {
+    {.path = "accel", .type = KT_VEC, .flags = KF_REQ, .unit = "m/s^2",
+     .doc = "body acceleration added to gravity while active", AT(scene_force, accel)},
+    {.path = "start", .type = KT_DOUBLE, .def = "0", GE(0), .unit = "s",
+     .doc = "active from this time (inclusive)", AT(scene_force, start)},
+    {.path = "stop", .type = KT_DOUBLE, .flags = KF_REQ, .unit = "s",
+     .doc = "active until this time (exclusive); must be above start", AT(scene_force, stop)},
+};
+
+#define NKEYS(a) ((int)(sizeof a / sizeof a[0]))
+
+const list_def plane_list = {LIST_PLANES, "wall plane", plane_keys, NKEYS(plane_keys),
+                             offsetof(scene, planes), offsetof(scene, nplanes),
+                             sizeof(scene_plane)};
+const list_def block_list = {LIST_BLOCKS, "block", block_keys, NKEYS(block_keys),
+                             offsetof(scene, blocks), offsetof(scene, nblocks),
+                             sizeof(scene_block)};
+const list_def emitter_list = {LIST_EMITTERS, "emitter", emitter_keys,
+                               NKEYS(emitter_keys), offsetof(scene, emitters),
+                               offsetof(scene, nemitters), sizeof(scene_emitter)};
+const list_def force_list = {LIST_FORCES, "force", force_keys, NKEYS(force_keys),
+                             offsetof(scene, forces), offsetof(scene, nforces),
+                             sizeof(scene_force)};
+
+const list_def obstacle_list = {LIST_OBSTACLES, "obstacle", obstacle_keys,
+                                NKEYS(obstacle_keys), offsetof(scene, obstacles),
+                                offsetof(scene, nobstacles), sizeof(scene_box)};
+
+/* The order here is the order of the dump and of the README. */
+const section_def sections[] = {
+    {"scene", "identity and dimension"},
+    {"domain", "the box the neighbour grid covers"},
+    {"walls", "the domain's box walls and extra wall planes"},
+    {"fluid", "fluid constants, initial blocks and emitters"},
+    {"kernel", "smoothing length and the kernel of each sum"},
+    {"physics", "which terms the model uses, gravity and scheduled forces"},
+    {"scheme", "the SPH scheme: the seed's graphics scheme or the weakly-compressible one"},
+    {"boundary", "boundary particles (wall layers outside the walled domain faces, obstacles)"},
+    {"energy", "reference of the potential energy"},
+    {"integrator", "time integration"},
+    {"run", "run length"},
+    {"checks", "failure detection: the run stops with exit 1, naming the step and particle"},
+    {"decomposition", "MPI slab decomposition (used when run on more than one rank)"},
+    {"output", "snapshot schedule and contents"},
+};
+_Static_assert(sizeof sections / sizeof sections[0] == N_SECTIONS, "keys.h: N_SECTIONS");
+
+const key_def top_keys[] = {
+    {.path = "scene.name", .type = KT_STRING, .flags = KF_REQ | KF_STEM,
+     .doc = "scene name, the stem of every output file; letters, digits, '_' and '-' only",
+     AT(scene, name)},
+    {.path = "scene.dimension", .type = KT_INT, .def = "3", GE(2), LE(3),
+     .doc = "2 or 3; read first: every vector in the file has this many components",
+     AT(scene, dim)},
+
+    {.path = "domain.lo", .type = KT_VEC, .flags = KF_REQ, .unit = "m",
+     .doc = "lower corner of the domain", AT(scene, domain.lo)},
+    {.path = "domain.hi", .type = KT_VEC, .flags = KF_REQ, .unit = "m",
+     .doc = "upper corner of the domain (each component above lo)", AT(scene, domain.hi)},
+
+    {.path = "walls.box", .type = KT_BOOL, .def = "true",
+     .doc = "walls on every face of the domain", AT(scene, box_walls)},
+    {.path = "walls.open_top", .type = KT_BOOL, .def = "false",
+     .doc = "no wall on the face opposite to gravity", AT(scene, box_open_top)},
+    {.path = "walls.restitution", .type = KT_DOUBLE, .def = "0.01", GE(0), LE(1), .unit = "1",
+     .doc = "lambda of the box walls (4.12): 0 = fully inelastic, 1 = elastic",
+     AT(scene, box_restitution)},
+    {.path = "walls.planes", .type = KT_LIST, .list = &plane_list,
+     .doc = "extra wall planes (e.g. a cup), each {point, normal, restitution}"},
+
+    {.path = "fluid.spacing", .type = KT_DOUBLE, .flags = KF_REQ, GT(0), .unit = "m",
+     .doc = "lattice spacing of the initial particles", AT(scene, spacing)},
+    {.path = "fluid.rest_density", .type = KT_DOUBLE, .def = "1000", GE(0), .unit = "kg/m^3",
+     .doc = "rho_0 of p = k (rho - rho_0) (4.7); 0 = pure repulsion as in the seed's runs "
+            "(kg/m^2 in 2D)",
+     AT(scene, rest_density)},
+    {.path = "fluid.stiffness", .type = KT_DOUBLE, .def = "1000", GT(0), .unit = "m^2/s^2",
+     .doc = "k of p = k (rho - rho_0) (4.7); sqrt(k) is the sound speed",
+     AT(scene, stiffness)},
+    {.path = "fluid.clamp_negative_pressure", .type = KT_BOOL, .def = "false",
+     .doc = "clamp p = k (rho - rho_0) at 0: free-surface and wall particles, short of neighbours, "
+            "then feel no tension (with rho_0 > 0 and a stiff k that tension flings them)",
+     AT(scene, clamp_pressure)},
+    {.path = "fluid.viscosity", .type = KT_DOUBLE, .def = "0.1", GE(0), .unit = "Pa s",
+     .doc = "dynamic viscosity mu of the viscous force (4.2)", AT(scene, viscosity)},
+    {.path = "fluid.mass", .type = KT_DOUBLE, .def = "0", GE(0), .unit = "kg",
+     .doc = "mass of every particle; 0 = derived: the initial lattice's summation density "
+            "equals fluid.mass_density (kg/m in 2D)",
+     AT(scene, mass)},
+    {.path = "fluid.mass_density", .type = KT_DOUBLE, .def = "1000", GT(0), .unit = "kg/m^3",
+     .doc = "density the derived particle mass reproduces on the initial lattice (fluid.mass 0)",
+     AT(scene, mass_density)},
+    {.path = "fluid.jitter", .type = KT_DOUBLE, .def = "0", GE(0), LT(0.5), .unit = "1",
+     .doc = "random offset of lattice points, as a fraction of the spacing",
+     AT(scene, jitter)},
+    {.path = "fluid.seed", .type = KT_INT, .flags = KF_UNSIGNED, .def = "1", GE(0),
+     LE(4294967295.0), .doc = "seed of the jitter's random numbers", AT(scene, seed)},
+    {.path = "fluid.blocks", .type = KT_LIST, .list = &block_list,
+     .doc = "boxes filled with fluid at the start, each {lo, hi, spacing, velocity}"},
+    {.path = "fluid.emitters", .type = KT_LIST, .list = &emitter_list,
+     .doc = "sources adding particles over time, each {lo, hi, spacing, velocity, rate, "
+            "start, stop}"},
+
+    {.path = "kernel.h", .type = KT_DOUBLE, .flags = KF_DERIVED, .def = "0", GE(0),
+     .unit = "m", .def_doc = "0 (= h_factor * fluid.spacing)",
+     .doc = "smoothing length; 0 = kernel.h_factor * fluid.spacing", AT(scene, h)},
+    {.path = "kernel.h_factor", .type = KT_DOUBLE, .flags = KF_DERIVED, .def = "2.0", GT(0),
+     .unit = "1", .def_doc = "2.0 (graphics), 1.3 (wcsph)",
+     .doc = "h in units of fluid.spacing when kernel.h is 0 (Müller kernels reach h, "
+            "Wendland C2 and the cubic spline 2h)",
+     AT(scene, h_factor)},
+    {.path = "kernel.density", .type = KT_ENUM, .def = "poly6", .names = kernel_names,
+     .names_what = "kernel", .doc = "kernel of the density sum (2.15)", AT(scene, k_density)},
+    {.path = "kernel.pressure", .type = KT_ENUM, .def = "spiky", .names = kernel_names,
+     .names_what = "kernel", .doc = "kernel whose gradient gives the pressure force",
+     AT(scene, k_pressure)},
+    {.path = "kernel.viscosity", .type = KT_ENUM, .def = "viscosity", .names = kernel_names,
+     .names_what = "kernel", .doc = "kernel whose laplacian gives the viscous force",
+     AT(scene, k_viscosity)},
+    {.path = "kernel.colour", .type = KT_ENUM, .def = "poly6", .names = kernel_names,
+     .names_what = "kernel", .doc = "kernel of the colour field and surface normal (4.10)",
+     AT(scene, k_colour)},
+
+    {.path = "physics.gravity", .type = KT_VEC, .def = "[0, 0, -9.81]", .def2 = "[0, -9.81]",
+     .unit = "m/s^2", .doc = "gravity; also defines 'up' for the potential energy",
+     AT(scene, gravity)},
+    {.path = "physics.viscosity", .type = KT_BOOL, .def = "true",
+     .doc = "use the viscous force", AT(scene, use_viscosity)},
+    {.path = "physics.xsph", .type = KT_BOOL, .def = "false",
+     .doc = "XSPH velocity smoothing (2.18)", AT(scene, use_xsph)},
+    {.path = "physics.xsph_eps", .type = KT_DOUBLE, .def = "0.4", GE(0), LE(1), .unit = "1",
+     .doc = "epsilon of XSPH", AT(scene, xsph_eps)},
+    {.path = "physics.internal_energy", .type = KT_BOOL, .def = "false",
+     .doc = "integrate the internal energy (4.8, 4.9)", AT(scene, use_internal_energy)},
+    {.path = "physics.surface", .type = KT_BOOL, .def = "false",
+     .doc = "colour field, normals and surface flags (4.10, 4.11)", AT(scene, use_surface)},
+    {.path = "physics.surface_threshold", .type = KT_DOUBLE, .def = "7.0", GE(0),
+     .unit = "1/m", .doc = "a particle with |n| above this is on the surface",
+     AT(scene, surface_threshold)},
+    {.path = "physics.forces", .type = KT_LIST, .list = &force_list,
+     .doc = "scheduled body accelerations, each {accel, start, stop}"},
+
+    {.path = "scheme.name", .type = KT_ENUM, .def = "graphics", .names = scheme_names,
+     .names_what = "scheme",
+     .doc = "graphics: the seed's (p = k (rho - rho_0), Müller kernels, fluid.stiffness and "
+            "fluid.viscosity); wcsph: Tait EOS, symmetric pressure gradient, Monaghan "
+            "artificial viscosity, scheme.kernel for every sum",
+     AT(scene, scheme)},
+    {.path = "scheme.kernel", .type = KT_ENUM, .def = "wendland_c2", .names = kernel_names,
+     .names_what = "kernel", .doc = "wcsph: the kernel of every sum (wendland_c2 or cubic_spline)",
+     AT(scene, k_scheme)},
+    {.path = "scheme.sound_speed", .type = KT_DOUBLE, .flags = KF_DERIVED, .def = "0", GE(0),
+     .unit = "m/s", .def_doc = "0 (derived)",
+     .doc = "wcsph: c_0 of the Tait EOS p = B ((rho/rho_0)^gamma - 1), B = c_0^2 rho_0 / gamma; "
+            "0 = 10 x the expected top speed max(sqrt(2 g H), |initial velocity|), H the "
+            "fluid's height above energy.floor_point",
+     AT(scene, sound_speed)},
+    {.path = "scheme.eos_exponent", .type = KT_DOUBLE, .def = "7", GE(1), LE(15), .unit = "1",
+     .doc = "wcsph: gamma of the Tait EOS", AT(scene, eos_gamma)},
+    {.path = "scheme.artificial_viscosity", .type = KT_DOUBLE, .def = "0.02", GE(0), LE(2),
+     .unit = "1",
+     .doc = "wcsph: alpha of Monaghan's artificial viscosity (on when physics.viscosity)",
+     AT(scene, av_alpha)},
+    {.path = "scheme.density", .type = KT_ENUM, .def = "continuity", .names = density_names,
+     .names_what = "density method",
+     .doc = "wcsph: continuity (d rho/dt integrated) or summation (2.15)", AT(scene, density)},
+    {.path = "scheme.delta", .type = KT_DOUBLE, .def = "0.1", GE(0), LE(1), .unit = "1",
+     .doc = "wcsph, continuity: delta of the delta-SPH density diffusion (Molteni & "
+            "Colagrossi 2009); 0 = off",
+     AT(scene, delta)},
+    {.path = "scheme.hydrostatic_start", .type = KT_BOOL, .def = "false",
+     .doc = "wcsph, continuity: start each block at the density of a column at rest under "
+            "gravity (Tait EOS inverted) instead of rho_0",
+     AT(scene, hydrostatic_start)},
+
+    {.path = "boundary.particles", .type = KT_ENUM, .def = "none", .names = wallp_names,
+     .names_what = "boundary particle method",
+     .doc = "wcsph: wall particles in layers outside every walled domain face and in the "
+            "obstacles; dynamic = fixed particles with the fluid's density equation (Crespo "
+            "et al. 2007), adami = pressure extrapolated from the fluid (Adami, Hu & Adams "
+            "2012); none = geometric collisions only (they stay on in every case)",
+     AT(scene, wall_particles)},
+    {.path = "boundary.layers", .type = KT_INT, .def = "0", GE(0), LE(8),
+     .doc = "layers of wall particles; 0 = enough to fill one kernel support",
+     AT(scene, wall_layers)},
+    {.path = "boundary.obstacles", .type = KT_LIST, .list = &obstacle_list,
+     .doc = "solid boxes filled with wall particles at fluid.spacing, each {lo, hi}; fluid "
+            "lattice points inside them are left out"},
+
+    {.path = "energy.floor_point", .type = KT_VEC, .flags = KF_DERIVED, .unit = "m",
+     .def_doc = "domain.lo",
+     .doc = "height 0 of the potential energy: heights are (x - floor_point) . (-g/|g|)",
+     AT(scene, floor_point)},
+
+    {.path = "integrator.name", .type = KT_ENUM, .def = "euler", .names = integrator_names,
+     .names_what = "integrator", .doc = "time integrator (4.4, 3.4)", AT(scene, integrator)},
+    {.path = "integrator.dt", .type = KT_DOUBLE, .def = "1e-3", GT(0), .unit = "s",
+     .doc = "time step; the largest step when adaptive", AT(scene, dt)},
+    {.path = "integrator.adaptive", .type = KT_BOOL, .def = "false",
+     .doc = "CFL-limited time step (3.4.1)", AT(scene, adaptive)},
+    {.path = "integrator.cfl", .type = KT_DOUBLE, .def = "0.4", GT(0), LE(1), .unit = "1",
+     .doc = "CFL number of the adaptive step", AT(scene, cfl)},
+    {.path = "integrator.hand_on", .type = KT_BOOL, .def = "true",
+     .doc = "energy-bounded: hand a particle's unused energy budget on to the next (3.4.4)",
+     AT(scene, hand_on)},
+
+    {.path = "run.end_time", .type = KT_DOUBLE, .flags = KF_REQ, GT(0), .unit = "s",
+     .doc = "simulated time to run", AT(scene, t_end)},
+    {.path = "run.max_steps", .type = KT_INT, .def = "0", GE(0),
+     .doc = "stop after this many steps; 0 = no limit", AT(scene, max_steps)},
+
+    {.path = "checks.energy_factor", .type = KT_DOUBLE, .def = "0", GE(0), .unit = "1",
+     .doc = "stop when the total energy exceeds this multiple of its start (of its first "
+            "non-zero value when the start is 0, as in a tank being filled); 0 = off",
+     AT(scene, check_energy_factor)},
+    {.path = "checks.density_min", .type = KT_DOUBLE, .def = "0", GE(0), .unit = "kg/m^3",
+     .doc = "stop when a particle's density falls below this; 0 = off",
+     AT(scene, check_density_min)},
+    {.path = "checks.density_max", .type = KT_DOUBLE, .def = "0", GE(0), .unit = "kg/m^3",
+     .doc = "stop when a particle's density rises above this; 0 = off",
+     AT(scene, check_density_max)},
+    {.path = "checks.domain", .type = KT_BOOL, .def = "true",
+     .doc = "stop when a particle is more than one kernel support outside a walled domain "
+            "face, or more than 10 times the domain's extent beyond the open top (non-finite "
+            "positions and velocities always stop the run)",
+     AT(scene, check_domain)},
+
+    {.path = "decomposition.axis", .type = KT_ENUM, .def = "auto", .names = axis_names,
+     .names_what = "axis", .doc = "axis the slabs are cut along; auto = the domain's longest",
+     AT(scene, slab_axis)},
+    {.path = "decomposition.balance_interval", .type = KT_INT, .def = "20", GE(0),
+     .doc = "steps between moves of the slab boundaries to even the particle counts; 0 = only "
+            "at the start",
+     AT(scene, balance_interval)},
+
+    {.path = "output.interval", .type = KT_DOUBLE, .def = "0.05", GE(0), .unit = "s",
+     .doc = "simulated time between snapshots; 0 = only the final snapshot",
+     AT(scene, output_interval)},
+    {.path = "output.fields", .type = KT_NAMES, .def = "[]", .names = field_names,
+     .names_what = "output field", .def_doc = "[] (all the model has)",
+     .doc = "per-particle fields written to snapshots; empty = all available",
+     AT(scene, fields), .off2 = offsetof(scene, nfields)},
+};
+_Static_assert(sizeof top_keys / sizeof top_keys[0] == N_TOP, "keys.h: N_TOP");
+
+/* ------------------------------------------------------------------------------------ */
+/* Lookups                                                                                */
+
+int find_top(const char *path)
+{
+    for (int i = 0; i < N_TOP; i++)
+        if (strcmp(top_keys[i].path, path) == 0)
+            return i;
+    return -1;
+}
+
+int find_section(const char *name)
+{
+    for (int i = 0; i < N_SECTIONS; i++)
+        if (strcmp(sections[i].name, name) == 0)
+            return i;
+    return -1;
+}
+
+int section_of(const char *path)
+{
+    const char *dot = strchr(path, '.');
+    size_t n = dot ? (size_t)(dot - path) : strlen(path);
+    for (int i = 0; i < N_SECTIONS; i++)
+        if (strlen(sections[i].name) == n && strncmp(sections[i].name, path, n) == 0)
+            return i;
+    return -1;
+}
+
+int find_item_key(const list_def *L, const char *name)
+{
+    for (int j = 0; j < L->nkeys; j++)
+        if (strcmp(L->keys[j].path, name) == 0)
+            return j;
+    return -1;
+}
+
+void *item_ptr(scene *s, const list_def *L, int k)
+{
+    return (char *)s + L->off + (size_t)k * L->item_size;
+}
+
+const void *item_cptr(const scene *s, const list_def *L, int k)
+{
+    return (const char *)s + L->off + (size_t)k * L->item_size;
+}
+
+int *count_ptr(scene *s, const list_def *L) { return (int *)((char *)s + L->count_off); }
+
+int count_of(const scene *s, const list_def *L)
+{
+    return *(const int *)((const char *)s + L->count_off);
+}
+
+const char *leaf_name(const char *path)
+{
+    const char *dot = strrchr(path, '.');
+    return dot ? dot + 1 : path;
+}
+
+/* Shortest "%g" form that reads back to the same double: the dump must re-parse to an
+ * identical scene, and messages should show numbers as a person wrote them. */
+void fmt_num(char *buf, size_t n, double v)
+{
+    for (int prec = 15; prec <= 17; prec++) {
+        snprintf(buf, n, "%.*g", prec, v);
+        if (strtod(buf, NULL) == v)
+            return;
+    }
+}
+
+void fmt_vec(char *buf, size_t n, const double *v, int dim)
+{
+    char a[40], b[40], c[40];
+    fmt_num(a, sizeof a, v[0]);
+    fmt_num(b, sizeof b, v[1]);
+    fmt_num(c, sizeof c, v[2]);
+    if (dim == 2)
+        snprintf(buf, n, "[%s, %s]", a, b);
+    else
+        snprintf(buf, n, "[%s, %s, %s]", a, b, c);
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* The README key table                                                                   */
+
+static void md_escape(strbuf *b, const char *t)
+{
+    for (; *t; t++)
+        if (*t == '|')
+            sb_printf(b, "\\|");
+        else
+            sb_printf(b, "%c", *t);
+}
+
+static void md_row(strbuf *b, const char *path, const key_def *d)
+{
+    char lim[64], lim2[64];
+    const char *type = "";
+    switch (d->type) {
+    case KT_BOOL: type = "bool"; break;
+    case KT_INT: type = "int"; break;
+    case KT_DOUBLE: type = "number"; break;
+    case KT_STRING: type = "string"; break;
+    case KT_ENUM: type = "name"; break;
+    case KT_VEC: type = "vector"; break;
+    case KT_NAMES: type = "list of names"; break;
+    case KT_LIST: type = "list of items"; break;
+    }
+    sb_printf(b, "| `%s` | %s | ", path, type);
+    if (d->flags & KF_REQ)
+        sb_printf(b, "required");
+    else if (d->type == KT_LIST)
+        sb_printf(b, "`[]`");
+    else if (d->def_doc)
+        sb_printf(b, "%s", d->def_doc);
+    else if (d->def2)
+        sb_printf(b, "`%s` (2D), `%s` (3D)", d->def2, d->def);
+    else if (d->def)
+        sb_printf(b, "`%s`", d->def);
+    sb_printf(b, " | %s | ", d->unit ? d->unit : "");
+    if (d->type == KT_ENUM || d->type == KT_NAMES) {
+        sb_printf(b, "%s", d->type == KT_ENUM ? "one of " : "any of ");
+        for (int i = 0; d->names[i]; i++)
+            sb_printf(b, "%s`%s`", i ? ", " : "", d->names[i]);
+    } else if (d->type == KT_VEC) {
+        sb_printf(b, "scene.dimension components");
+    } else if (d->type == KT_LIST) {
+        sb_printf(b, "at most %d items", SCENE_MAX_ITEMS);
+    } else if (d->flags & KF_STEM) {
+        sb_printf(b, "`[A-Za-z0-9_-]+`");
+    } else if (d->min_kind && d->max_kind) {
+        fmt_num(lim, sizeof lim, d->min);
+        fmt_num(lim2, sizeof lim2, d->max);
+        sb_printf(b, "%s%s, %s%s", d->min_kind == LIM_EXCL ? "(" : "[", lim, lim2,
+                  d->max_kind == LIM_EXCL ? ")" : "]");
+    } else if (d->min_kind) {
+        fmt_num(lim, sizeof lim, d->min);
+        sb_printf(b, "%s %s", d->min_kind == LIM_EXCL ? ">" : ">=", lim);
+    } else if (d->max_kind) {
+        fmt_num(lim, sizeof lim, d->max);
+        sb_printf(b, "%s %s", d->max_kind == LIM_EXCL ? "<" : "<=", lim);
+    }
+    sb_printf(b, " | ");
+    md_escape(b, d->doc ? d->doc : "");
+    sb_printf(b, " |\n");
+}
+
+/* The table of every key as Markdown, for drivers/scenes/README.md (a test checks that the
+ * committed README holds exactly this text). malloc'ed; NULL when out of memory. */
+char *scene_keys_markdown(void)
+{
+    strbuf b = STRBUF_INIT;
+    sb_printf(&b, "| key | type | default | unit | range | meaning |\n");
+    sb_printf(&b, "|---|---|---|---|---|---|\n");
+    for (int sec = 0; sec < N_SECTIONS; sec++)
+        for (int i = 0; i < N_TOP; i++) {
+            const key_def *d = &top_keys[i];
+            if (section_of(d->path) != sec)
+                continue;
+            md_row(&b, d->path, d);
+            if (d->type != KT_LIST)
+                continue;
+            for (int j = 0; j < d->list->nkeys; j++) {
+                char path[128];
+                snprintf(path, sizeof path, "%s.N.%s", d->path, d->list->keys[j].path);
+                md_row(&b, path, &d->list->keys[j]);
+            }
+        }
+    return sb_take(&b);
+}
