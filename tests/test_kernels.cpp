@@ -17,7 +17,7 @@ namespace {
 const double kPi = 3.14159265358979323846;
 
 struct KernelCase {
-    scene_kernel kind;
+    kernel_kind kind;
     const char *name;
     double support_over_h; // kappa
 };
@@ -35,7 +35,7 @@ std::string label(const KernelCase &kc, int dim, double h)
     return std::string(kc.name) + " dim=" + std::to_string(dim) + " h=" + std::to_string(h);
 }
 
-kernel_t make_kernel(scene_kernel kind, int dim, double h)
+kernel_t make_kernel(kernel_kind kind, int dim, double h)
 {
     kernel_t k;
     EXPECT_EQ(kernel_setup(&k, kind, dim, h), 1);
@@ -295,7 +295,7 @@ TEST(Kernels, ClosedFormsOfMethod)
 {
     const double h = 0.8, r = 0.35 * h, R = r / h;
     struct Row {
-        scene_kernel kind;
+        kernel_kind kind;
         int dim;
         double expected;
     };

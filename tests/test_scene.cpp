@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "model.h"
 #include "scene/scene.h"
 #include "test_util.h"
 
@@ -73,7 +74,7 @@ struct Scene {
         return scene_load_file(&s, path.c_str(), &err);
     }
     sph_status set(const char *key, const char *value) { return scene_set(&s, key, value, &err); }
-    sph_status finalize() { return scene_finalize(&s, &err); }
+    sph_status finalize() { return model_finalize_scene(&s, &err); }
     std::string dump() const
     {
         char *d = scene_dump(&s);
@@ -741,8 +742,8 @@ TEST(SceneNames, EnumNamesMatchTheYamlSpelling)
     for (int k = 0; k < KERNEL_COUNT; k++) {
         Scene sc;
         ASSERT_EQ(sc.parse(kMinimal3D), SPH_OK);
-        ASSERT_EQ(sc.set("kernel.colour", scene_kernel_name((scene_kernel)k)), SPH_OK) << sc.msg();
-        EXPECT_EQ(sc.s.k_colour, (scene_kernel)k);
+        ASSERT_EQ(sc.set("kernel.colour", scene_kernel_name((kernel_kind)k)), SPH_OK) << sc.msg();
+        EXPECT_EQ(sc.s.k_colour, (kernel_kind)k);
     }
     for (int i = 0; i < INTEG_COUNT; i++) {
         Scene sc;

@@ -18,6 +18,15 @@
 #include "physics/neighbours.h"
 #include "schemes/scheme.h"
 
+sph_status model_finalize_scene(scene *sc, sph_error *err)
+{
+    sph_status st = scene_finalize(sc, err);
+    const scheme_ops *sch = scheme_for(sc->scheme);
+    if (st == SPH_OK && sch)
+        st = sch->check_scene(sc, err);
+    return st;
+}
+
 sph_status model_choose(sph_sim *sim)
 {
     const scene *sc = &sim->sc;
@@ -135,7 +144,7 @@ sph_status model_setup_kernels(sph_sim *sim)
 {
     const scene *sc = &sim->sc;
     sim_model *md = &sim->model;
-    scene_kernel kind[4];
+    kernel_kind kind[4];
     sim->scheme->kernels(sc, kind);
     if (!kernel_setup(&md->kd, kind[0], sc->dim, sc->h) ||
         !kernel_setup(&md->kp, kind[1], sc->dim, sc->h) ||
@@ -148,7 +157,7 @@ sph_status model_setup_kernels(sph_sim *sim)
         if ((i != 1 || sc->use_viscosity) && (i != 2 || sc->use_surface))
             if (ks[i]->support > md->support)
                 md->support = ks[i]->support;
-    sph_status st = sim->scheme->check_scene(sc, &sim->err);
+    sph_status st = sim->scheme->check_kernels ? sim->scheme->check_kernels(sc, &sim->err) : SPH_OK;
     if (st != SPH_OK)
         return st;
     int axis = sc->slab_axis - 1;

@@ -27,15 +27,7 @@
 
 const char *sph_version(void) { return SPH_VERSION_STRING; }
 
-/* The scene's own checks, then those of its scheme. */
-static sph_status finalize_scene(sph_sim *sim)
-{
-    sph_status st = scene_finalize(&sim->sc, &sim->err);
-    const scheme_ops *sch = scheme_for(sim->sc.scheme);
-    if (st == SPH_OK && sch)
-        st = sch->check_scene(&sim->sc, &sim->err);
-    return st;
-}
+static sph_status finalize_scene(sph_sim *sim) { return model_finalize_scene(&sim->sc, &sim->err); }
 
 /* ---------------------------------------------------------------- handle and scene */
 

@@ -30,7 +30,7 @@
 #include "particles/decomp.h"
 #include "particles/fields.h"
 #include "physics/kernels.h"
-#include "scene.h"
+#include "scene/scene.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -8,7 +8,7 @@
 #include "base/comm.h"
 #include "io/files.h"
 #include "integrators/integrator.h"
-#include "scene.h"
+#include "scene/scene.h"
 #include "step/rates.h"
 
 /* The resolved scene without its provenance comments: what a snapshot stores, so that a run

@@ -9,7 +9,8 @@
 
 /* The particle mass at fluid.spacing when the scene does not give one: the summation density
  * of an infinite lattice at that spacing then equals `density` exactly (fluid.mass_density,
- * or rho_0 under wcsph, whose Tait EOS would turn a lattice-sum error into pressure). */
+ * or the scheme's lattice density, e.g. rho_0 where a stiff EOS would turn a lattice-sum
+ * error into pressure). */
 double build_lattice_mass(const sph_sim *sim, double density)
 {
     const int dim = sim->sc.dim;

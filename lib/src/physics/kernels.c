@@ -3,7 +3,7 @@
  * C = 10 / (3 pi h^2)). */
 #include "physics/kernels.h"
 
-int kernel_setup(kernel_t *k, scene_kernel kind, int dim, double h)
+int kernel_setup(kernel_t *k, kernel_kind kind, int dim, double h)
 {
     if ((dim != 2 && dim != 3) || !(h > 0.0))
         return 0;

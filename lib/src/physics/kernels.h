@@ -13,14 +13,24 @@
 
 #include <math.h>
 
-#include "scene.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
+/* The kernels (their names in scenes: scene/keys.c). */
+typedef enum kernel_kind {
+    KERNEL_POLY6 = 0,
+    KERNEL_SPIKY,
+    KERNEL_VISCOSITY,
+    KERNEL_LUCY,
+    KERNEL_CUBIC,    /* cubic spline, support 2h */
+    KERNEL_WENDLAND, /* Wendland C2, support 2h */
+    KERNEL_COUNT
+} kernel_kind;
+
 typedef struct kernel_t {
-    scene_kernel kind;
+    kernel_kind kind;
     int dim;
     double h, h2;
     double support, support2;
@@ -30,7 +40,7 @@ typedef struct kernel_t {
 } kernel_t;
 
 /* Fills k; returns 0 for an unknown kind or dim, or h <= 0. */
-int kernel_setup(kernel_t *k, scene_kernel kind, int dim, double h);
+int kernel_setup(kernel_t *k, kernel_kind kind, int dim, double h);
 
 /* W(r) with r^2 given; 0 outside the support. */
 static inline double kernel_w(const kernel_t *k, double r2)

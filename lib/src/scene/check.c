@@ -8,8 +8,9 @@
  *   from what was given (kept in scene_priv), never from an earlier derived value.
  * - Checks run in a fixed order and the first failure is reported, naming the key where it
  *   was set: "FILE:LINE: key 'a.b': ..." or "--set a.b: ...".
- * - What belongs to one scheme is in a function marked "scheme hook", each called from one
- *   place; everything else applies to every scheme. */
+ * - Nothing here belongs to one scheme: a scheme's own cross-key checks are its
+ *   check_scene hook (schemes/), run after these through scene_fail_key; a default that
+ *   depends on the scheme lives beside its key in the key table (scene/keys.c). */
 #include "scene/scene.h"
 
 #include <math.h>
@@ -37,6 +38,18 @@ static sph_status fail_at(const scene *s, const prov *pp, const char *path, sph_
     if (pp && pp->src == SRC_FILE)
         return err_set(err, SPH_ERR_INPUT, "%s:%d: key '%s': %s", s->file, pp->line, path, what);
     return err_set(err, SPH_ERR_INPUT, "%s:1: key '%s': %s", s->file, path, what);
+}
+
+sph_status scene_fail_key(const scene *s, const char *path, sph_error *err, const char *fmt, ...)
+{
+    char what[SPH_ERRMSG_LEN];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(what, sizeof what, fmt, ap);
+    va_end(ap);
+    const scene_priv *pv = s->priv;
+    const int k = find_top(path);
+    return fail_at(s, pv && k >= 0 ? &pv->top[k] : NULL, path, err, "%s", what);
 }
 
 static const char axis_name[3] = {'x', 'y', 'z'};
@@ -100,78 +113,11 @@ static sph_status check_box(const scene *s, const scene_priv *pv, const list_def
 }
 
 /* ------------------------------------------------------------------------------------ */
-/* Scheme hooks                                                                           */
-
-/* scheme hook: the default of kernel.h_factor. The wcsph kernels (Wendland C2, cubic
- * spline) reach 2h, the graphics scheme's Müller kernels h: both defaults give a similar
- * number of neighbours. */
-static double scheme_default_h_factor(const scene *s)
-{
-    return s->scheme == SCHEME_WCSPH ? 1.3 : 2.0;
-}
-
-/* scheme hook: wcsph sums with one kernel, and only the compactly supported 2h kernels. */
-static sph_status wcsph_check_kernel(const scene *s, const scene_priv *pv, sph_error *err)
-{
-    if (s->scheme == SCHEME_WCSPH && s->k_scheme != KERNEL_WENDLAND &&
-        s->k_scheme != KERNEL_CUBIC)
-        return fail_at(s, &pv->top[find_top("scheme.kernel")], "scheme.kernel", err,
-                       "kernel '%s' is not one the wcsph scheme supports (wendland_c2, "
-                       "cubic_spline)",
-                       kernel_names[s->k_scheme]);
-    return SPH_OK;
-}
-
-/* scheme hook: only wcsph has boundary particles; graphics collides with the walls. */
-static sph_status check_wall_particles_scheme(const scene *s, const scene_priv *pv,
-                                              sph_error *err)
-{
-    if (s->scheme != SCHEME_WCSPH && s->wall_particles != WALLP_NONE)
-        return fail_at(s, &pv->top[find_top("boundary.particles")], "boundary.particles", err,
-                       "boundary particles need scheme.name: wcsph (the graphics scheme "
-                       "uses geometric collisions)");
-    return SPH_OK;
-}
-
-/* scheme hook: a hydrostatic start sets densities only wcsph's continuity equation keeps. */
-static sph_status check_hydrostatic_start_scheme(const scene *s, const scene_priv *pv,
-                                                 sph_error *err)
-{
-    if (s->hydrostatic_start &&
-        !(s->scheme == SCHEME_WCSPH && s->density == DENSITY_CONTINUITY))
-        return fail_at(s, &pv->top[find_top("scheme.hydrostatic_start")],
-                       "scheme.hydrostatic_start", err,
-                       "needs scheme.name: wcsph with scheme.density: continuity (a summed "
-                       "density follows the positions)");
-    return SPH_OK;
-}
-
-/* scheme hook: wcsph's Tait EOS divides by rho_0. */
-static sph_status wcsph_check_rest_density(const scene *s, const scene_priv *pv,
-                                           sph_error *err)
-{
-    if (s->scheme == SCHEME_WCSPH && !(s->rest_density > 0.0))
-        return fail_at(s, &pv->top[find_top("fluid.rest_density")], "fluid.rest_density", err,
-                       "the wcsph scheme's Tait EOS needs rho_0 > 0");
-    return SPH_OK;
-}
-
-/* scheme hook: wcsph needs c_0 > 0 (given, or derived by derive_sound_speed). */
-static sph_status wcsph_check_sound_speed(const scene *s, const scene_priv *pv,
-                                          sph_error *err)
-{
-    if (s->scheme == SCHEME_WCSPH && !(pv->c0_given > 0.0) && !(s->sound_speed > 0.0))
-        return fail_at(s, &pv->top[find_top("scheme.sound_speed")], "scheme.sound_speed", err,
-                       "cannot be derived (no gravity and no initial velocity): give c_0");
-    return SPH_OK;
-}
-
-/* ------------------------------------------------------------------------------------ */
 /* Checks and derived values of every scheme                                              */
 
 /* scheme.sound_speed when not given: 10 x the expected top speed, the free-fall speed from
  * the highest fluid or the fastest initial velocity. Derived for every scheme (the dump
- * shows it), used by wcsph. */
+ * shows it), used by the schemes that have a sound speed. */
 static void derive_sound_speed(scene *s, const scene_priv *pv)
 {
     if (pv->c0_given > 0.0)
@@ -208,19 +154,6 @@ static sph_status check_obstacles_have_particles(const scene *s, const scene_pri
     return SPH_OK;
 }
 
-/* The scheme's keys against each other; the derived sound speed. The order of the checks
- * decides which error a scene with several is told about first. */
-static sph_status check_scheme(scene *s, const scene_priv *pv, sph_error *err)
-{
-    sph_status st;
-    if ((st = wcsph_check_kernel(s, pv, err)) || (st = check_wall_particles_scheme(s, pv, err)) ||
-        (st = check_obstacles_have_particles(s, pv, err)) ||
-        (st = check_hydrostatic_start_scheme(s, pv, err)) ||
-        (st = wcsph_check_rest_density(s, pv, err)))
-        return st;
-    derive_sound_speed(s, pv);
-    return wcsph_check_sound_speed(s, pv, err);
-}
 
 static sph_status check_domain(const scene *s, const scene_priv *pv, sph_error *err)
 {
@@ -303,7 +236,7 @@ static sph_status check_fluid(const scene *s, const scene_priv *pv, sph_error *e
 static void derive_lengths(scene *s, const scene_priv *pv)
 {
     if (pv->top[find_top("kernel.h_factor")].src == SRC_DEFAULT)
-        s->h_factor = scheme_default_h_factor(s);
+        s->h_factor = keys_default_h_factor(s->scheme);
     s->h = pv->h_given > 0.0 ? pv->h_given : s->h_factor * s->spacing;
     if (pv->top[find_top("energy.floor_point")].src == SRC_DEFAULT)
         for (int a = 0; a < 3; a++)
@@ -328,8 +261,9 @@ sph_status scene_finalize(scene *s, sph_error *err)
                             err)))
             return st;
     derive_lengths(s, pv);
-    if ((st = check_scheme(s, pv, err)))
+    if ((st = check_obstacles_have_particles(s, pv, err)))
         return st;
+    derive_sound_speed(s, pv);
     s->alpha_clamp_tol = 1e-9;
     return SPH_OK;
 }

@@ -170,7 +170,7 @@ char *scene_dump(const scene *s)
     return sb_take(&b);
 }
 
-const char *scene_kernel_name(scene_kernel k)
+const char *scene_kernel_name(kernel_kind k)
 {
     return (unsigned)k < KERNEL_COUNT ? kernel_names[k] : "unknown";
 }

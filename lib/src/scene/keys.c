@@ -342,6 +342,11 @@ _Static_assert(sizeof top_keys / sizeof top_keys[0] == N_TOP, "keys.h: N_TOP");
 /* ------------------------------------------------------------------------------------ */
 /* Lookups                                                                                */
 
+/* kernel.h_factor's default per scheme (its def_doc above says the same): the wcsph
+ * kernels (Wendland C2, cubic spline) reach 2h, the graphics scheme's Müller kernels h, so
+ * both defaults give a similar number of neighbours. */
+double keys_default_h_factor(scene_scheme scheme) { return scheme == SCHEME_WCSPH ? 1.3 : 2.0; }
+
 int find_top(const char *path)
 {
     for (int i = 0; i < N_TOP; i++)

@@ -119,6 +119,7 @@ typedef struct scene_priv {
 /* Lookups and number text (keys.c)                                                       */
 
 int find_top(const char *path);         /* index into top_keys, or -1 */
+double keys_default_h_factor(scene_scheme scheme);
 int find_section(const char *name);     /* index into sections, or -1 */
 int section_of(const char *path);       /* section of "section.key", or -1 */
 int find_item_key(const list_def *L, const char *name); /* index into L->keys, or -1 */

@@ -28,7 +28,7 @@
 extern const char scene_default_yaml[];
 
 /* The readers store enums through an int. */
-_Static_assert(sizeof(scene_kernel) == sizeof(int), "enum storage");
+_Static_assert(sizeof(kernel_kind) == sizeof(int), "enum storage");
 _Static_assert(sizeof(scene_integrator) == sizeof(int), "enum storage");
 _Static_assert(sizeof(scene_scheme) == sizeof(int), "enum storage");
 _Static_assert(sizeof(scene_density) == sizeof(int), "enum storage");

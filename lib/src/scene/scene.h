@@ -11,20 +11,12 @@
 #define SPH_SCENE_H
 
 #include "base/common.h"
+#include "physics/kernels.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-typedef enum scene_kernel {
-    KERNEL_POLY6 = 0,
-    KERNEL_SPIKY,
-    KERNEL_VISCOSITY,
-    KERNEL_LUCY,
-    KERNEL_CUBIC,    /* cubic spline, support 2h */
-    KERNEL_WENDLAND, /* Wendland C2, support 2h */
-    KERNEL_COUNT
-} scene_kernel;
 
 typedef enum scene_integrator {
     INTEG_EULER = 0,  /* "euler": semi-implicit (4.16-4.17) */
@@ -112,7 +104,7 @@ typedef struct scene {
     double mass_density; /* fluid.mass_density, kg/m^3 used only to derive mass */
     double h;            /* kernel.h, smoothing length m; 0 = h_factor * spacing */
     double h_factor;     /* kernel.h_factor */
-    scene_kernel k_density, k_pressure, k_viscosity, k_colour; /* kernel.density ... */
+    kernel_kind k_density, k_pressure, k_viscosity, k_colour; /* kernel.density ... */
     double jitter;       /* fluid.jitter: lattice jitter as a fraction of spacing, [0, 0.5) */
     unsigned long seed;  /* fluid.seed for the jitter rng */
     int nblocks;
@@ -152,7 +144,7 @@ typedef struct scene {
 
     /* scheme.* */
     scene_scheme scheme;     /* scheme.name */
-    scene_kernel k_scheme;   /* scheme.kernel: every sum of the wcsph scheme */
+    kernel_kind k_scheme;   /* scheme.kernel: every sum of the wcsph scheme */
     double sound_speed;      /* scheme.sound_speed c_0, m/s; derived when 0 */
     double eos_gamma;        /* scheme.eos_exponent */
     double av_alpha;         /* scheme.artificial_viscosity */
@@ -195,13 +187,20 @@ sph_status scene_set(scene *s, const char *key, const char *value, sph_error *er
 sph_status scene_finalize(scene *s, sph_error *err);
 /* Resolved scene as YAML text with "# file" / "# default" / "# set" comments (malloc'ed). */
 char *scene_dump(const scene *s);
+/* A failed check across keys, named where top-level key `path` was set: "FILE:LINE: key
+ * 'path': ..." (line 1 for a default) or "--set path: ..." (for the schemes' own checks). */
+sph_status scene_fail_key(const scene *s, const char *path, sph_error *err, const char *fmt, ...)
+#ifdef __GNUC__
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
 void scene_free(scene *s);
 /* The markdown table of every key (drivers/scenes/README.md holds it between
  * <!-- keys:begin --> and <!-- keys:end -->; a test keeps the two equal). malloc'ed. */
 char *scene_keys_markdown(void);
 
 /* Names used in the YAML for enums (for messages and dumps). */
-const char *scene_kernel_name(scene_kernel k);
+const char *scene_kernel_name(kernel_kind k);
 const char *scene_integrator_name(scene_integrator i);
 const char *scene_scheme_name(scene_scheme s);
 

@@ -36,7 +36,7 @@ typedef struct graphics_force_ctx {
 #undef DIM
 #undef NB
 
-static void graphics_kernels(const scene *sc, scene_kernel out[4])
+static void graphics_kernels(const scene *sc, kernel_kind out[4])
 {
     out[0] = sc->k_density;
     out[1] = sc->k_pressure;
@@ -44,7 +44,24 @@ static void graphics_kernels(const scene *sc, scene_kernel out[4])
     out[3] = sc->k_colour;
 }
 
+/* The graphics scheme collides particles with geometric walls and sums its density: wall
+ * particles and a hydrostatic start (which sets densities the summation would overwrite)
+ * are not its. */
 static sph_status graphics_check_scene(const scene *sc, sph_error *err)
+{
+    if (sc->wall_particles != WALLP_NONE)
+        return scene_fail_key(sc, "boundary.particles", err,
+                              "boundary particles need scheme.name: wcsph (the graphics scheme "
+                              "uses geometric collisions)");
+    if (sc->hydrostatic_start)
+        return scene_fail_key(sc, "scheme.hydrostatic_start", err,
+                              "needs scheme.name: wcsph with scheme.density: continuity (a "
+                              "summed density follows the positions)");
+    return SPH_OK;
+}
+
+/* Checked with the kernels set up, as before the run starts. */
+static sph_status graphics_check_kernels(const scene *sc, sph_error *err)
 {
     if (sc->k_density == KERNEL_VISCOSITY)
         return err_set(err, SPH_ERR_INPUT,
@@ -137,6 +154,7 @@ const scheme_ops scheme_graphics = {
     .id = SCHEME_GRAPHICS,
     .continuity = 0,
     .check_scene = graphics_check_scene,
+    .check_kernels = graphics_check_kernels,
     .kernels = graphics_kernels,
     .setup = graphics_setup,
     .lattice_density = graphics_lattice_density,

@@ -26,10 +26,13 @@ struct scheme_ops {
     int continuity;
 
     /* ---- at init */
-    /* Cross-key checks of the resolved scene that concern this scheme (file:line:key). */
+    /* Cross-key checks of the resolved scene that concern this scheme (file:line:key, by
+     * scene_fail_key), after the scene's own; run by `sph check` too. */
     sph_status (*check_scene)(const scene *sc, sph_error *err);
+    /* Checks of the kernel choice, at init once the kernels are set up; may be NULL. */
+    sph_status (*check_kernels)(const scene *sc, sph_error *err);
     /* The kernel of each use (density, pressure, viscosity, colour). */
-    void (*kernels)(const scene *sc, scene_kernel out[4]);
+    void (*kernels)(const scene *sc, kernel_kind out[4]);
     /* Model switches and constants: sets model->viscosity from the scene and allocates the
      * scheme's own constants into sim->scheme_data (freed by the caller). 0 on no memory. */
     int (*setup)(sph_sim *sim);

@@ -65,9 +65,30 @@ typedef struct wcsph_kick_ctx {
 
 static double tait_b(const sph_sim *sim) { return ((const wcsph_data *)sim->scheme_data)->tait_b; }
 
-static sph_status wcsph_check_scene(const scene *sc, sph_error *err) { return SPH_OK; }
+/* One kernel for every sum, compactly supported at 2h; a Tait EOS about rho_0 > 0 with a
+ * sound speed c_0 > 0; a hydrostatic start only for the integrated density (a summed one
+ * follows the positions). */
+static sph_status wcsph_check_scene(const scene *sc, sph_error *err)
+{
+    if (sc->k_scheme != KERNEL_WENDLAND && sc->k_scheme != KERNEL_CUBIC)
+        return scene_fail_key(sc, "scheme.kernel", err,
+                              "kernel '%s' is not one the wcsph scheme supports (wendland_c2, "
+                              "cubic_spline)",
+                              scene_kernel_name(sc->k_scheme));
+    if (sc->hydrostatic_start && sc->density != DENSITY_CONTINUITY)
+        return scene_fail_key(sc, "scheme.hydrostatic_start", err,
+                              "needs scheme.name: wcsph with scheme.density: continuity (a "
+                              "summed density follows the positions)");
+    if (!(sc->rest_density > 0.0))
+        return scene_fail_key(sc, "fluid.rest_density", err,
+                              "the wcsph scheme's Tait EOS needs rho_0 > 0");
+    if (!(sc->sound_speed > 0.0)) /* given, or derived from the expected top speed */
+        return scene_fail_key(sc, "scheme.sound_speed", err,
+                              "cannot be derived (no gravity and no initial velocity): give c_0");
+    return SPH_OK;
+}
 
-static void wcsph_kernels(const scene *sc, scene_kernel out[4])
+static void wcsph_kernels(const scene *sc, kernel_kind out[4])
 {
     out[0] = out[1] = out[2] = sc->k_scheme;
     out[3] = sc->k_colour;
@@ -217,6 +238,7 @@ const scheme_ops scheme_wcsph = {
     .id = SCHEME_WCSPH,
     .continuity = 1,
     .check_scene = wcsph_check_scene,
+    .check_kernels = NULL,
     .kernels = wcsph_kernels,
     .setup = wcsph_setup,
     .lattice_density = wcsph_lattice_density,
