@@ -1,4 +1,4 @@
-// The energy-bounded two-step Euler (METHOD.md "The energy-bounded two-step Euler"): the
+// The energy-bounded two-step Euler (docs/METHOD.md "The energy-bounded two-step Euler"): the
 // energy quadratic, the alpha rules, and the hand-on scan in fixed point.
 #include <gtest/gtest.h>
 

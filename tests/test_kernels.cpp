@@ -1,4 +1,4 @@
-// Kernels (METHOD.md "Kernels"): unit integral, derivative and laplacian against finite
+// Kernels (docs/METHOD.md "Kernels"): unit integral, derivative and laplacian against finite
 // differences of W, compact support, and the closed-form constants.
 #include <gtest/gtest.h>
 
@@ -290,7 +290,7 @@ TEST(Kernels, Poly6Constants)
     }
 }
 
-// Spot checks of the other closed forms of METHOD.md at one interior point.
+// Spot checks of the other closed forms of docs/METHOD.md at one interior point.
 TEST(Kernels, ClosedFormsOfMethod)
 {
     const double h = 0.8, r = 0.35 * h, R = r / h;

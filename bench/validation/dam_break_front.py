@@ -59,7 +59,7 @@ import numpy as np  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 SCENE = REPO / "drivers" / "scenes" / "dam_break_2d.yaml"
-REFDATA = [REPO / "bench" / "validation" / "refdata", REPO.parent / "shared" / "refdata"]
+REFDATA = [REPO / "bench" / "validation" / "refdata"]  # or --refdata DIR
 A = 0.05715          # column width (m), 2.25 in
 G = 9.81
 SCENE_SPACING = 0.00143

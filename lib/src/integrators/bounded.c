@@ -15,7 +15,7 @@ double bounded_alpha(bounded_quad q, double budget, bounded_case *why)
     bounded_case c = BOUNDED_FREE;
     double alpha = 1.0;
     if (q.qa <= 0.0) {
-        /* No internal force (w = 0): alpha has no effect on E (METHOD.md: A = 0 -> 1). */
+        /* No internal force (w = 0): alpha has no effect on E (docs/METHOD.md: A = 0 -> 1). */
         alpha = 1.0;
     } else if (bounded_eval(q, 1.0) <= budget) {
         alpha = 1.0;

@@ -1,8 +1,8 @@
-/* bounded: the seed's energy-bounded two-step Euler (METHOD.md section 3.4): the choice of
+/* bounded: the seed's energy-bounded two-step Euler (docs/METHOD.md section 3.4): the choice of
  * each particle's alpha, and the energy hand-on as a prefix scan.
  *
  * Invariants:
- * - bounded_alpha is a pure function of one particle's numbers; it follows METHOD.md's
+ * - bounded_alpha is a pure function of one particle's numbers; it follows docs/METHOD.md's
  *   rules exactly (alpha = 1 when allowed; else the real root of E(alpha) = B closest to 1,
  *   clamped to [0, 1]; no real root -> the alpha in [0, 1] minimising E; no internal force
  *   -> 1).
@@ -59,7 +59,7 @@ typedef enum bounded_case {
     BOUNDED_NOROOT = 4    /* E > B for every alpha: the minimiser in [0, 1] */
 } bounded_case;
 
-/* Alpha for budget B (METHOD.md rules). Uses gsl_poly_solve_quadratic. */
+/* Alpha for budget B (docs/METHOD.md rules). Uses gsl_poly_solve_quadratic. */
 double bounded_alpha(bounded_quad q, double budget, bounded_case *why);
 
 /* Fixed-point scale for the hand-on: values are round(x / quantum). */

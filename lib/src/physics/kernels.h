@@ -1,4 +1,4 @@
-/* kernels: the smoothing kernels W(r, h) of METHOD.md (2.16, 2.17, 4.3-4.5) and Wendland C2,
+/* kernels: the smoothing kernels W(r, h) of docs/METHOD.md (2.16, 2.17, 4.3-4.5) and Wendland C2,
  * in 2D and 3D, as small inline functions of the pair distance.
  *
  * Invariants:
