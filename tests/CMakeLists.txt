@@ -22,3 +22,5 @@ set_tests_properties(install.downstream_find_package PROPERTIES TIMEOUT 300)
 include(${CMAKE_CURRENT_SOURCE_DIR}/mpi_tests.cmake)
 # Golden state hashes of every shipped scene, serial, 2 threads and 3 ranks.
 include(${CMAKE_CURRENT_SOURCE_DIR}/golden/golden_tests.cmake)
+# The public API under several ranks.
+include(${CMAKE_CURRENT_SOURCE_DIR}/api/api_tests.cmake)
