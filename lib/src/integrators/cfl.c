@@ -1,6 +1,8 @@
 /* cfl: see cfl.h. */
 #include "integrators/cfl.h"
 
+#include <math.h>
+
 #include "base/comm.h"
 #include "schemes/scheme.h"
 
@@ -26,6 +28,16 @@ double cfl_dt(const sph_sim *sim)
     }
     vmax2 = comm_max_d(vmax2); /* exact: every rank gets the one-rank value */
     amax2 = comm_max_d(amax2);
-    const double lim = sim->scheme->max_dt(sim, vmax2, amax2);
-    return lim < sim->sc.dt ? lim : sim->sc.dt;
+    const scheme_cfl sch = sim->scheme->cfl(sim);
+    const double h = sim->model.kd.h;
+    double dt = sim->sc.dt;
+    double dtv = sim->sc.cfl * h / (sch.sound_speed + sqrt(vmax2));
+    if (dtv < dt)
+        dt = dtv;
+    if (amax2 > 0.0) {
+        double dta = sch.force_factor * sqrt(h / sqrt(amax2));
+        if (dta < dt)
+            dt = dta;
+    }
+    return sch.other_dt < dt ? sch.other_dt : dt;
 }

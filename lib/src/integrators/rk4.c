@@ -10,9 +10,7 @@ static sph_status rk4_step(sph_sim *sim, double dt)
     fields_registry *r = &sim->reg;
     const stage_fields *sf = stage_of(sim);
     const double *fext = sim->model.fext;
-    update_xsph(sim, fields_data(r, sim->f.vel));
-    stage_save(sim);
-    update_internal_energy(sim, dt);
+    stage_begin(sim, dt);
     static const double stage_c[3] = {0.5, 0.5, 1.0};
     static const double weight[4] = {1.0, 2.0, 2.0, 1.0};
     for (int s = 0; s < 4; s++) {

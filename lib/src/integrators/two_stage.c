@@ -15,9 +15,7 @@ static sph_status two_stage_step(sph_sim *sim, double dt, int heun)
     fields_registry *r = &sim->reg;
     const stage_fields *sf = stage_of(sim);
     const double *fext = sim->model.fext;
-    update_xsph(sim, fields_data(r, sim->f.vel));
-    stage_save(sim);
-    update_internal_energy(sim, dt);
+    stage_begin(sim, dt);
     double *x = fields_data(r, sim->f.pos), *v = fields_data(r, sim->f.vel);
     double *a1 = fields_data(r, sf->kv);
     const double *a = fields_data(r, sim->f.acc);

@@ -98,6 +98,13 @@ int stage_register(sph_sim *sim, const char *kv_name, const char *kv_unit, int w
 
 stage_fields *stage_of(const sph_sim *sim) { return sim->integ_data; }
 
+void stage_begin(sph_sim *sim, double dt)
+{
+    update_xsph(sim, fields_data(&sim->reg, sim->f.vel));
+    stage_save(sim);
+    update_internal_energy(sim, dt);
+}
+
 void stage_save(sph_sim *sim)
 {
     const stage_fields *sf = stage_of(sim);
@@ -109,20 +116,30 @@ void stage_save(sph_sim *sim)
                sim->reg.n * sizeof(double));
 }
 
+/* The arrays a stage's density update reads and writes. */
+typedef struct stage_rho {
+    size_t n;
+    double *rho, *kr;
+    const double *dr, *r0;
+} stage_rho;
+
+static stage_rho stage_rho_of(sph_sim *sim)
+{
+    const stage_fields *sf = stage_of(sim);
+    stage_rho v = {sim->reg.n, fields_data(&sim->reg, sim->f.rho), fields_data(&sim->reg, sf->krho),
+                   fields_data(&sim->reg, sim->f.drho), fields_data(&sim->reg, sf->rho0)};
+    return v;
+}
+
 void stage_density_predict(sph_sim *sim, double c, int first, double w)
 {
     if (!sim->model.continuity)
         return;
-    const stage_fields *sf = stage_of(sim);
-    const size_t n = sim->reg.n;
-    double *rho = fields_data(&sim->reg, sim->f.rho);
-    const double *dr = fields_data(&sim->reg, sim->f.drho);
-    const double *r0 = fields_data(&sim->reg, sf->rho0);
-    double *kr = fields_data(&sim->reg, sf->krho);
-#pragma omp parallel for schedule(static) if(n >= SPH_PAR_MIN)
-    for (size_t i = 0; i < n; i++) {
-        kr[i] = first ? dr[i] : kr[i] + w * dr[i];
-        rho[i] = r0[i] + c * dr[i];
+    const stage_rho s = stage_rho_of(sim);
+#pragma omp parallel for schedule(static) if(s.n >= SPH_PAR_MIN)
+    for (size_t i = 0; i < s.n; i++) {
+        s.kr[i] = first ? s.dr[i] : s.kr[i] + w * s.dr[i];
+        s.rho[i] = s.r0[i] + c * s.dr[i];
     }
 }
 
@@ -130,30 +147,20 @@ void stage_density_heun(sph_sim *sim, double c)
 {
     if (!sim->model.continuity)
         return;
-    const stage_fields *sf = stage_of(sim);
-    const size_t n = sim->reg.n;
-    double *rho = fields_data(&sim->reg, sim->f.rho);
-    const double *dr = fields_data(&sim->reg, sim->f.drho);
-    const double *r0 = fields_data(&sim->reg, sf->rho0);
-    const double *kr = fields_data(&sim->reg, sf->krho);
-#pragma omp parallel for schedule(static) if(n >= SPH_PAR_MIN)
-    for (size_t i = 0; i < n; i++)
-        rho[i] = r0[i] + c * (kr[i] + dr[i]);
+    const stage_rho s = stage_rho_of(sim);
+#pragma omp parallel for schedule(static) if(s.n >= SPH_PAR_MIN)
+    for (size_t i = 0; i < s.n; i++)
+        s.rho[i] = s.r0[i] + c * (s.kr[i] + s.dr[i]);
 }
 
 void stage_density_rk4_end(sph_sim *sim, double w, double dt)
 {
     if (!sim->model.continuity)
         return;
-    const stage_fields *sf = stage_of(sim);
-    const size_t n = sim->reg.n;
-    double *rho = fields_data(&sim->reg, sim->f.rho);
-    const double *dr = fields_data(&sim->reg, sim->f.drho);
-    const double *r0 = fields_data(&sim->reg, sf->rho0);
-    double *kr = fields_data(&sim->reg, sf->krho);
-#pragma omp parallel for schedule(static) if(n >= SPH_PAR_MIN)
-    for (size_t i = 0; i < n; i++) {
-        kr[i] = kr[i] + w * dr[i];
-        rho[i] = r0[i] + dt / 6.0 * kr[i];
+    const stage_rho s = stage_rho_of(sim);
+#pragma omp parallel for schedule(static) if(s.n >= SPH_PAR_MIN)
+    for (size_t i = 0; i < s.n; i++) {
+        s.kr[i] = s.kr[i] + w * s.dr[i];
+        s.rho[i] = s.r0[i] + dt / 6.0 * s.kr[i];
     }
 }

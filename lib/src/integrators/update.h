@@ -32,12 +32,15 @@ typedef struct stage_fields {
     int x0, v0, kx, kv, rho0, krho;
 } stage_fields;
 
-/* Registers x0, v0, kv ("a1_name" names kv) and, when with_kx, kx; rho0 and krho with the
+/* Registers x0, v0, kv (named kv_name) and, when with_kx, kx; rho0 and krho with the
  * continuity density. Allocates sim->integ_data as a stage_fields. 0 on failure. */
 int stage_register(sph_sim *sim, const char *kv_name, const char *kv_unit, int with_kx);
 stage_fields *stage_of(const sph_sim *sim);
 /* x0, v0 (and rho0) <- x, v (and rho). */
 void stage_save(sph_sim *sim);
+/* A multi-stage step's start: XSPH applied to v, the state saved, the internal energy
+ * advanced with the rate at the start. */
+void stage_begin(sph_sim *sim, double dt);
 /* Density of a stage: krho <- d rho/dt (first) or krho + w d rho/dt; rho <- rho0 + c rate. */
 void stage_density_predict(sph_sim *sim, double c, int first, double w);
 /* Heun's end: rho <- rho0 + c (krho + d rho/dt). */

@@ -11,16 +11,8 @@ typedef struct density_ctx {
     kernel_t kd;
 } density_ctx;
 
-#define DIM 2
-#define NB(name) name##_2d
-#include "physics/density_loops.inc"
-#undef DIM
-#undef NB
-#define DIM 3
-#define NB(name) name##_3d
-#include "physics/density_loops.inc"
-#undef DIM
-#undef NB
+#define PER_DIM_FILE "physics/density_loops.inc"
+#include "physics/per_dimension.inc"
 
 void density_summation(sph_sim *sim)
 {

@@ -25,16 +25,8 @@ typedef struct graphics_force_ctx {
     int use_visc, use_xsph, use_e, use_surf, fast, have_mask;
 } graphics_force_ctx;
 
-#define DIM 2
-#define NB(name) name##_2d
-#include "schemes/graphics_loops.inc"
-#undef DIM
-#undef NB
-#define DIM 3
-#define NB(name) name##_3d
-#include "schemes/graphics_loops.inc"
-#undef DIM
-#undef NB
+#define PER_DIM_FILE "schemes/graphics_loops.inc"
+#include "physics/per_dimension.inc"
 
 static void graphics_kernels(const scene *sc, kernel_kind out[4])
 {
@@ -132,21 +124,13 @@ static void graphics_forces(sph_sim *sim)
 
 /* The sound speed of p = k (rho - rho_0) is sqrt(k); the force criterion keeps its fixed
  * 0.25, and with viscosity the viscous limit 0.125 h^2 rho_0 / mu applies. */
-static double graphics_max_dt(const sph_sim *sim, double vmax2, double amax2)
+static scheme_cfl graphics_cfl(const sph_sim *sim)
 {
-    const double h = sim->model.kd.h, c = sqrt(sim->sc.stiffness);
-    double dt = sim->sc.cfl * h / (c + sqrt(vmax2));
-    if (amax2 > 0.0) {
-        double dta = 0.25 * sqrt(h / sqrt(amax2));
-        if (dta < dt)
-            dt = dta;
-    }
-    if (sim->model.viscosity && sim->sc.viscosity > 0.0 && sim->sc.rest_density > 0.0) {
-        double dtmu = 0.125 * h * h * sim->sc.rest_density / sim->sc.viscosity;
-        if (dtmu < dt)
-            dt = dtmu;
-    }
-    return dt;
+    scheme_cfl c = {sqrt(sim->sc.stiffness), 0.25, INFINITY};
+    const double h = sim->model.kd.h;
+    if (sim->model.viscosity && sim->sc.viscosity > 0.0 && sim->sc.rest_density > 0.0)
+        c.other_dt = 0.125 * h * h * sim->sc.rest_density / sim->sc.viscosity;
+    return c;
 }
 
 const scheme_ops scheme_graphics = {
@@ -164,5 +148,5 @@ const scheme_ops scheme_graphics = {
     .volumes = graphics_volumes,
     .forces = graphics_forces,
     .continuity_kick = NULL,
-    .max_dt = graphics_max_dt,
+    .cfl = graphics_cfl,
 };

@@ -18,6 +18,15 @@
 extern "C" {
 #endif
 
+/* The scheme's part of the CFL time step: the signal speed c of the acoustic limit
+ * cfl h / (c + |v|max), the factor f of the force limit f sqrt(h / |a|max), and any other
+ * limit of its own (INFINITY when none). */
+typedef struct scheme_cfl {
+    double sound_speed;
+    double force_factor;
+    double other_dt;
+} scheme_cfl;
+
 struct scheme_ops {
     const char *name; /* as in the key table (scheme.name) */
     scene_scheme id;
@@ -54,8 +63,8 @@ struct scheme_ops {
     /* Continuity with a one-stage integrator: f.drho_kick, after the halo refresh of f.acc. */
     void (*continuity_kick)(sph_sim *sim);
 
-    /* ---- time step: the scheme's CFL limit from the largest |v|^2 and |a|^2 */
-    double (*max_dt)(const sph_sim *sim, double vmax2, double amax2);
+    /* ---- time step: what the CFL step (integrators/cfl.c) needs of the scheme */
+    scheme_cfl (*cfl)(const sph_sim *sim);
 };
 
 /* The scheme of scene id, or NULL. */

@@ -52,16 +52,8 @@ typedef struct wcsph_kick_ctx {
     int adami, wend;
 } wcsph_kick_ctx;
 
-#define DIM 2
-#define NB(name) name##_2d
-#include "schemes/wcsph_loops.inc"
-#undef DIM
-#undef NB
-#define DIM 3
-#define NB(name) name##_3d
-#include "schemes/wcsph_loops.inc"
-#undef DIM
-#undef NB
+#define PER_DIM_FILE "schemes/wcsph_loops.inc"
+#include "physics/per_dimension.inc"
 
 static double tait_b(const sph_sim *sim) { return ((const wcsph_data *)sim->scheme_data)->tait_b; }
 
@@ -219,18 +211,11 @@ static void wcsph_continuity_kick(sph_sim *sim)
                                          : wcsph_kick_loop_3d(&sim->grid, lo, hi, r->n, &c);
 }
 
-/* The acoustic limit cfl h / (c_0 + |v|max) and Monaghan's force criterion with the same
- * cfl. */
-static double wcsph_max_dt(const sph_sim *sim, double vmax2, double amax2)
+/* The acoustic limit with c_0, and Monaghan's force criterion with the scene's cfl. */
+static scheme_cfl wcsph_cfl(const sph_sim *sim)
 {
-    const double h = sim->model.kd.h, cfl = sim->sc.cfl;
-    double dt = cfl * h / (sim->sc.sound_speed + sqrt(vmax2));
-    if (amax2 > 0.0) {
-        double dta = cfl * sqrt(h / sqrt(amax2));
-        if (dta < dt)
-            dt = dta;
-    }
-    return dt;
+    scheme_cfl c = {sim->sc.sound_speed, sim->sc.cfl, INFINITY};
+    return c;
 }
 
 const scheme_ops scheme_wcsph = {
@@ -248,5 +233,5 @@ const scheme_ops scheme_wcsph = {
     .volumes = wcsph_volumes,
     .forces = wcsph_forces,
     .continuity_kick = wcsph_continuity_kick,
-    .max_dt = wcsph_max_dt,
+    .cfl = wcsph_cfl,
 };

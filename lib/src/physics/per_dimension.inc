@@ -1,0 +1,15 @@
+/* per_dimension.inc: includes the file named by PER_DIM_FILE twice, once per dimension,
+ * with DIM (2, then 3) and NB(name) (name##_2d, then name##_3d) defined: the way every
+ * neighbour pass is specialised per dimension at compile time. PER_DIM_FILE is undefined at
+ * the end. */
+#define DIM 2
+#define NB(name) name##_2d
+#include PER_DIM_FILE
+#undef DIM
+#undef NB
+#define DIM 3
+#define NB(name) name##_3d
+#include PER_DIM_FILE
+#undef DIM
+#undef NB
+#undef PER_DIM_FILE
