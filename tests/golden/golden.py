@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Golden state hashes: a regression guard that a change meant to alter no result alters none.
 
-Every shipped scene (drivers/scenes/*.yaml) runs a fixed number of steps; the state at the
+Every shipped scene (drivers/scenes/*.yaml), and the VARIANTS below (shipped scenes with
+--set overrides, so that every integrator, both schemes and the optional terms are covered),
+runs a fixed number of steps; the state at the
 last step (every dataset under /particles and every numeric snapshot attribute) and the
 energy log (every column except the wall-clock seconds and the rank bookkeeping, which
 depend on the machine and the layout) are hashed with SHA-256. `check` compares against
@@ -31,6 +33,25 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 STEPS = 20
+# Variants of shipped scenes, so that every integrator runs under both schemes and the
+# paths the shipped scenes do not take (the multi-stage integrators with the continuity
+# density, dynamic walls, XSPH with internal energy and the colour field) are guarded too.
+VARIANTS = [
+    ("block_in_box", "modified-euler", ["integrator.name=modified-euler"]),
+    ("block_in_box", "midpoint", ["integrator.name=midpoint"]),
+    ("block_in_box", "rk4", ["integrator.name=rk4"]),
+    ("block_in_box", "leapfrog", ["integrator.name=leapfrog"]),
+    ("viscous_block", "all_terms", ["physics.xsph=true", "physics.surface=true"]),
+    ("dam_break_2d_wcsph", "modified-euler", ["integrator.name=modified-euler"]),
+    ("dam_break_2d_wcsph", "midpoint", ["integrator.name=midpoint"]),
+    ("dam_break_2d_wcsph", "rk4", ["integrator.name=rk4"]),
+    ("dam_break_2d_wcsph", "energy-bounded", ["integrator.name=energy-bounded"]),
+    ("dam_break_2d_wcsph", "dynamic_leapfrog", ["boundary.particles=dynamic",
+                                                "integrator.name=leapfrog"]),
+    ("hydrostatic_tank_wcsph", "summation_rk4", ["scheme.density=summation",
+                                                 "scheme.hydrostatic_start=false",
+                                                 "integrator.name=rk4"]),
+]
 # Columns of the energy log that describe the machine or the layout, not the state.
 CSV_SKIP = {"wall_seconds", "ranks", "imbalance"}
 # Attributes that name the build rather than hold state.
@@ -65,10 +86,12 @@ def hash_energy_log(path, h):
         h.update((",".join(r[i] for i in keep) + "\n").encode())
 
 
-def run_scene(sph, scene, out, threads, ranks, ignore=()):
+def run_scene(sph, scene, out, threads, ranks, ignore=(), sets=()):
     env = dict(os.environ, OMP_NUM_THREADS=str(threads))
     cmd = [sph, "run", scene, "--steps", str(STEPS), "--snapshot-every", str(STEPS),
            "--out", out, "--quiet"]
+    for kv in sets:
+        cmd += ["--set", kv]
     if ranks > 1:
         cmd = ["mpiexec", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none",
                "-n", str(ranks)] + cmd
@@ -99,7 +122,14 @@ def compute(args):
             out = os.path.join(tmp, os.path.basename(sc))
             name, digest = run_scene(args.sph, sc, out, args.threads, args.ranks, args.ignore_attr)
             got[name] = digest
-            print("%-28s %s" % (name, digest), flush=True)
+            print("%-40s %s" % (name, digest), flush=True)
+        d = os.path.join(ROOT, "drivers", "scenes")
+        for base, tag, sets in VARIANTS:
+            out = os.path.join(tmp, base + "+" + tag)
+            _, digest = run_scene(args.sph, os.path.join(d, base + ".yaml"), out, args.threads,
+                                  args.ranks, args.ignore_attr, sets)
+            got[base + "+" + tag] = digest
+            print("%-40s %s" % (base + "+" + tag, digest), flush=True)
         return got
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
