@@ -24,3 +24,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/mpi_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/golden/golden_tests.cmake)
 # The public API under several ranks.
 include(${CMAKE_CURRENT_SOURCE_DIR}/api/api_tests.cmake)
+# The layout rules of lib/src: includes point down, no cycle, schemes and integrators
+# self-contained (tests/layout/check_layout.py, docs/DESIGN.md).
+find_program(SPH_LAYOUT_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+add_test(NAME layout.dependency_rules COMMAND ${SPH_LAYOUT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layout.py)

@@ -138,7 +138,8 @@ static void set_options(sph_sim *sim, const sph_run_options *options)
 static sph_status build_start(sph_sim *sim)
 {
     sph_status st;
-    if ((st = build_blocks(sim)) != SPH_OK || (st = build_walls(sim)) != SPH_OK ||
+    if ((st = build_blocks(sim, sim->scheme->density_of_pressure)) != SPH_OK ||
+        (st = build_walls(sim)) != SPH_OK ||
         (st = build_emit(sim, 0.0)) != SPH_OK)
         return st;
     if (sim->reg.n == 0 && sim->sc.nemitters == 0)

@@ -4,9 +4,6 @@
 #include <math.h>
 
 #include <gsl/gsl_rng.h>
-
-#include "schemes/scheme.h"
-
 /* The particle mass at fluid.spacing when the scene does not give one: the summation density
  * of an infinite lattice at that spacing then equals `density` exactly (fluid.mass_density,
  * or the scheme's lattice density, e.g. rho_0 where a stiff EOS would turn a lattice-sum
@@ -89,7 +86,8 @@ static int in_obstacle(const scene *sc, const double *x)
 /* scheme.hydrostatic_start: the last particle's density is that of a column at rest whose
  * free surface is the block's top (against gravity): p = rho_0 |g| depth, inverted through
  * the scheme's EOS, so the start needs no settling. */
-static void hydrostatic_density(sph_sim *sim, const scene_block *b, const double *x)
+static void hydrostatic_density(sph_sim *sim, const scene_block *b, const double *x,
+                                build_eos_inverse density_of)
 {
     double depth = 0.0;
     for (int k = 0; k < sim->sc.dim; k++) {
@@ -98,7 +96,7 @@ static void hydrostatic_density(sph_sim *sim, const scene_block *b, const double
     }
     double p = sim->sc.rest_density * sim->model.g * (depth > 0.0 ? depth : 0.0);
     ((double *)fields_data(&sim->reg, sim->f.rho))[sim->reg.n - 1] =
-        sim->scheme->density_of_pressure(sim, p);
+        density_of(sim, p);
 }
 
 /* Wall particles (boundary.particles): `wall_layers` layers on every walled face of the
@@ -159,7 +157,7 @@ sph_status build_walls(sph_sim *sim)
     return st;
 }
 
-sph_status build_blocks(sph_sim *sim)
+sph_status build_blocks(sph_sim *sim, build_eos_inverse density_of)
 {
     const scene *sc = &sim->sc;
     gsl_rng *rng = NULL;
@@ -190,8 +188,8 @@ sph_status build_blocks(sph_sim *sim)
             if (in_obstacle(sc, x))
                 continue;
             st = append_particle(sim, x, b->velocity, m);
-            if (st == SPH_OK && sc->hydrostatic_start)
-                hydrostatic_density(sim, b, x);
+            if (st == SPH_OK && sc->hydrostatic_start && density_of)
+                hydrostatic_density(sim, b, x, density_of);
         }
     }
     if (rng)

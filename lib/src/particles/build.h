@@ -21,8 +21,11 @@ extern "C" {
 /* The particle mass at which the summation density of an infinite lattice at fluid.spacing
  * equals `density`. */
 double build_lattice_mass(const sph_sim *sim, double density);
-/* The fluid blocks (less what lies in obstacles), with the hydrostatic start's densities. */
-sph_status build_blocks(sph_sim *sim);
+/* The density at which the equation of state gives pressure p (the scheme's). */
+typedef double (*build_eos_inverse)(const sph_sim *sim, double p);
+/* The fluid blocks (less what lies in obstacles); with scheme.hydrostatic_start each
+ * particle's density is that of a column at rest, through density_of. */
+sph_status build_blocks(sph_sim *sim, build_eos_inverse density_of);
 /* Wall particles (when the scene has them): layers outside every walled face, obstacles. */
 sph_status build_walls(sph_sim *sim);
 /* Emitted particles due by time t. */
