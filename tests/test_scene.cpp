@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
@@ -380,9 +381,18 @@ TEST(SceneShipped, ReadmeKeyTableIsGeneratedFromTheKeyTable)
     size_t a = readme.find(begin), b = readme.find(end);
     ASSERT_NE(a, std::string::npos);
     ASSERT_NE(b, std::string::npos);
-    EXPECT_EQ(readme.substr(a + begin.size(), b - a - begin.size()), table)
-        << "drivers/scenes/README.md is out of date; regenerate the table from "
-           "scene_keys_markdown()";
+    const std::string written = readme.substr(a + begin.size(), b - a - begin.size());
+    if (written != table) {
+        // The table the key table generates, for the developer to paste between the markers.
+        const std::string fresh = std::string(SPH_BINARY_DIR) + "/scene_keys.md";
+        FILE *f = std::fopen(fresh.c_str(), "w");
+        if (f) {
+            std::fputs(table.c_str(), f);
+            std::fclose(f);
+        }
+        ADD_FAILURE() << "drivers/scenes/README.md is out of date: replace the lines between "
+                         "<!-- keys:begin --> and <!-- keys:end --> by " << fresh;
+    }
     // Every shipped scene is listed in the README.
     for (const std::string &f : yaml_files(kScenesDir))
         EXPECT_TRUE(contains(readme, "`" + f + "`")) << f;
