@@ -317,7 +317,15 @@ sph_status sph_sim_finish(sph_sim *sim)
 
 sph_status sph_sim_load_scene_from_snapshot(sph_sim *sim, const char *path)
 {
-    return checkpoint_read_scene(sim, path);
+    char *text = NULL;
+    sph_status st = checkpoint_scene_text(path, &text, &sim->err);
+    if (st == SPH_OK) {
+        char name[1100];
+        snprintf(name, sizeof name, "%s:/scene_text", path);
+        st = sph_sim_load_scene_text(sim, text, name);
+    }
+    free(text);
+    return st;
 }
 
 /* ---------------------------------------------------------------- accessors */

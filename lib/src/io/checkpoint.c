@@ -266,25 +266,22 @@ int checkpoint_due(sph_sim *sim)
     return 0;
 }
 
-sph_status checkpoint_read_scene(sph_sim *sim, const char *path)
+sph_status checkpoint_scene_text(const char *path, char **text, sph_error *err)
 {
     io_meta *m = calloc(1, sizeof *m);
     fields_registry empty;
     char *strings = NULL;
+    *text = NULL;
     if (!m)
-        return err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory (restart)");
+        return err_set(err, SPH_ERR_RUNTIME, "out of memory (restart)");
     fields_init(&empty);
-    sph_status st = io_read_snapshot(path, &empty, m, &strings, &sim->err);
+    sph_status st = io_read_snapshot(path, &empty, m, &strings, err);
     if (st == SPH_OK && (!m->scene_text || !*m->scene_text))
-        st = err_set(&sim->err, SPH_ERR_INPUT, "%s: snapshot holds no scene text", path);
-    if (st == SPH_OK) {
-        char name[1100];
-        snprintf(name, sizeof name, "%s:/scene_text", path);
-        st = sph_sim_load_scene_text(sim, m->scene_text, name);
-    }
+        st = err_set(err, SPH_ERR_INPUT, "%s: snapshot holds no scene text", path);
+    if (st == SPH_OK && !(*text = str_dup(m->scene_text)))
+        st = err_set(err, SPH_ERR_RUNTIME, "out of memory (restart)");
     fields_free(&empty);
     free(strings);
     free(m);
     return st;
 }
-

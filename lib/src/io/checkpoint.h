@@ -32,8 +32,8 @@ sph_status checkpoint_log_line(sph_sim *sim);
 int checkpoint_due(sph_sim *sim);
 /* The state of a snapshot into the initialised fields and counters. */
 sph_status checkpoint_restore(sph_sim *sim, const char *path);
-/* Loads the scene a snapshot stores. */
-sph_status checkpoint_read_scene(sph_sim *sim, const char *path);
+/* The scene text a snapshot stores, malloc'ed into *text (the caller frees it). */
+sph_status checkpoint_scene_text(const char *path, char **text, sph_error *err);
 
 #ifdef __cplusplus
 }
