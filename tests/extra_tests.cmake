@@ -1,5 +1,5 @@
 # ParaView tests: the real program's outputs opened, checked and rendered by pvpython.
-# ParaView (pvpython), xvfb-run and a python3 with numpy are required test dependencies: when
+# ParaView (pvpython), Xvfb and a python3 with numpy are required test dependencies: when
 # one is missing the tests are still registered and fail with a message saying so.
 #
 #   paraview_run      sph run --steps 20 --snapshot-every 10 on the built-in scene, then
@@ -7,17 +7,18 @@
 #   paraview_render   paraview/render.py on step 20; the PNG must not be blank
 #   paraview_surface  paraview/surface.py (SPH volume interpolator + contour) on step 20
 #   paraview_wcsph    the 2D wcsph dam break (wall particles, their boundary flag), check.py
-# paraview_run sets up the fixture the other two read, so `ctest -R paraview_render` reruns
-# the simulation first.
+# Each step starts its own Xvfb on a display the server picks (run_paraview_check.sh), so the
+# steps can run in parallel. paraview_run sets up the fixture the other two read, so
+# `ctest -R paraview_render` reruns the simulation first.
 find_program(SPH_PVPYTHON pvpython PATHS /usr/bin)
-find_program(SPH_XVFB_RUN xvfb-run PATHS /usr/bin)
+find_program(SPH_XVFB Xvfb PATHS /usr/bin)
 # The system interpreter: it sees Debian's python3-paraview (vtkmodules) and numpy, which a
 # virtualenv or pyenv python3 earlier in PATH may not.
 find_program(SPH_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT SPH_PYTHON3)
   find_program(SPH_PYTHON3 python3)
 endif()
-foreach(tool SPH_PVPYTHON SPH_XVFB_RUN SPH_PYTHON3)
+foreach(tool SPH_PVPYTHON SPH_XVFB SPH_PYTHON3)
   if(NOT ${tool})
     message(WARNING "${tool} not found: the ParaView tests will fail")
   endif()
@@ -28,7 +29,7 @@ set(SPH_PV_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/run_paraview_check.sh)
 foreach(mode run render surface wcsph)
   add_test(NAME paraview_${mode}
     COMMAND sh ${SPH_PV_SCRIPT} ${mode} $<TARGET_FILE:sph_driver> "${SPH_PVPYTHON}"
-            "${SPH_XVFB_RUN}" "${SPH_PYTHON3}" ${PROJECT_SOURCE_DIR} ${SPH_PV_OUT})
+            "${SPH_XVFB}" "${SPH_PYTHON3}" ${PROJECT_SOURCE_DIR} ${SPH_PV_OUT})
   set_tests_properties(paraview_${mode} PROPERTIES LABELS paraview TIMEOUT 900)
 endforeach()
 set_tests_properties(paraview_run PROPERTIES FIXTURES_SETUP sph_paraview_out)

@@ -2,14 +2,14 @@
 # One ParaView test step for ctest (see extra_tests.cmake). ParaView is a required test
 # dependency: a missing pvpython or xvfb-run is a failure, not a skip.
 #
-#   run_paraview_check.sh run     SPH PVPYTHON XVFB_RUN PYTHON3 SRC OUT
+#   run_paraview_check.sh run     SPH PVPYTHON XVFB PYTHON3 SRC OUT
 #       sph run (built-in dam_break_3d scene) for 20 steps, snapshots every 10, then
 #       paraview/check.py on the series (3 time steps, both XDMF readers)
-#   run_paraview_check.sh render  SPH PVPYTHON XVFB_RUN PYTHON3 SRC OUT
+#   run_paraview_check.sh render  SPH PVPYTHON XVFB PYTHON3 SRC OUT
 #       paraview/render.py on step 20, then the PNG must not be blank
-#   run_paraview_check.sh surface SPH PVPYTHON XVFB_RUN PYTHON3 SRC OUT
+#   run_paraview_check.sh surface SPH PVPYTHON XVFB PYTHON3 SRC OUT
 #       paraview/surface.py on step 20, then the PNG must not be blank
-#   run_paraview_check.sh wcsph   SPH PVPYTHON XVFB_RUN PYTHON3 SRC OUT
+#   run_paraview_check.sh wcsph   SPH PVPYTHON XVFB PYTHON3 SRC OUT
 #       the 2D wcsph dam break (wall particles) for 20 steps, then paraview/check.py
 set -u
 mode=$1 sph=$2 pvpython=$3 xvfb=$4 python3=$5 src=$6 out=$7
@@ -22,32 +22,50 @@ fail() {
 
 for tool in "$pvpython" "$xvfb" "$python3"; do
     case "$tool" in
-    *NOTFOUND* | "") fail "a required tool was not found at configure time (pvpython, xvfb-run, python3: '$pvpython' '$xvfb' '$python3'); install paraview, python3-paraview and xvfb" ;;
+    *NOTFOUND* | "") fail "a required tool was not found at configure time (pvpython, Xvfb, python3: '$pvpython' '$xvfb' '$python3'); install paraview, python3-paraview and xvfb" ;;
     esac
     [ -x "$tool" ] || fail "$tool is not executable"
 done
 
-# Each mode starts its search for a free X display at its own number, so that a step does
-# not race the teardown of the previous step's server on the same display; a connection
-# refused all the same (Xvfb not ready) is retried once on the next numbers.
-case "$mode" in
-run) display=110 ;; render) display=120 ;; surface) display=130 ;; *) display=140 ;;
-esac
-pv() {
-    for attempt in 1 2; do
-        log=$(mktemp)
-        "$xvfb" -a -n "$display" -s "-screen 0 1280x1024x24" "$pvpython" "$@" > "$log" 2>&1
-        rc=$?
-        cat "$log"
-        if [ $rc -ne 0 ] && grep -q "bad X server connection" "$log" && [ $attempt -eq 1 ]; then
-            echo "X server not reachable; retrying on another display" >&2
-            display=$((display + 5))
-            rm -f "$log"
-            continue
-        fi
-        rm -f "$log"
-        return $rc
+# Every step runs pvpython against its own Xvfb. The server picks a free display itself
+# (-displayfd: it writes the number once it accepts connections), so steps running at the
+# same time (ctest -j) never race for a display number as xvfb-run -a does; the server is
+# killed when the step ends, however it ends.
+xvfb_pid="" xvfb_dir=""
+stop_xvfb() {
+    if [ -n "$xvfb_pid" ]; then
+        kill "$xvfb_pid" 2>/dev/null
+        wait "$xvfb_pid" 2>/dev/null
+        xvfb_pid=""
+    fi
+    [ -z "$xvfb_dir" ] || rm -rf "$xvfb_dir"
+    xvfb_dir=""
+}
+trap stop_xvfb EXIT
+trap 'exit 130' INT TERM HUP
+start_xvfb() {
+    xvfb_dir=$(mktemp -d) || fail "mktemp"
+    "$xvfb" -displayfd 3 -nolisten tcp -noreset -screen 0 1280x1024x24 \
+        3> "$xvfb_dir/display" > "$xvfb_dir/log" 2>&1 &
+    xvfb_pid=$!
+    tries=0
+    while :; do
+        num=$(cat "$xvfb_dir/display" 2>/dev/null)
+        case "$num" in *[0-9]*) break ;; esac
+        kill -0 "$xvfb_pid" 2>/dev/null || { cat "$xvfb_dir/log" >&2; fail "Xvfb exited before reporting a display"; }
+        tries=$((tries + 1))
+        [ $tries -lt 300 ] || { cat "$xvfb_dir/log" >&2; fail "Xvfb reported no display within 30 s"; }
+        sleep 0.1
     done
+    DISPLAY=":$(printf '%s' "$num" | tr -dc 0-9)"
+    export DISPLAY
+}
+pv() {
+    start_xvfb
+    "$pvpython" "$@"
+    rc=$?
+    stop_xvfb
+    return $rc
 }
 
 # The image exists, has the expected size, and is not one flat colour: at least 2% of its
