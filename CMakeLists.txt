@@ -35,17 +35,10 @@ if(SPH_WITH_MPI)
     set(SPH_HAVE_MPI ON)
   endif()
 endif()
-# HDF5 is chosen by pkg-config name, never through the hdf5.pc / h5cc alternatives (which
-# point at whichever flavour was installed last): the Open MPI build of HDF5 with MPI (all
-# ranks write one snapshot collectively), the serial build without.
-if(SPH_HAVE_MPI)
-  pkg_check_modules(SPH_HDF5 REQUIRED IMPORTED_TARGET hdf5-openmpi)
-  set(SPH_HDF5_PARALLEL ON)
-else()
-  pkg_check_modules(SPH_HDF5 REQUIRED IMPORTED_TARGET hdf5-serial)
-  set(SPH_HDF5_PARALLEL OFF)
-endif()
-message(STATUS "HDF5: ${SPH_HDF5_MODULE_NAME} ${SPH_HDF5_VERSION} (parallel: ${SPH_HDF5_PARALLEL})")
+# HDF5 through FindHDF5 (HDF5_ROOT, HDF5_C_COMPILER_EXECUTABLE), parallel with MPI, serial
+# without, or as SPH_HDF5_FLAVOUR says; Debian's pkg-config names are the fallback. Defines
+# the target sph::hdf5 and SPH_HDF5_PARALLEL (see cmake/sphHDF5.cmake).
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/sphHDF5.cmake)
 
 add_subdirectory(lib)
 add_subdirectory(drivers)

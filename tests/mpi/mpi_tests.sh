@@ -2,10 +2,15 @@
 # Multi-rank tests, run by ctest with real ranks through mpiexec.
 #   mpi_tests.sh CASE SPH SOURCE_DIR WORK_DIR [NOMPI_SPH]
 # Every case exits non-zero with a message on failure.
+# Environment (for a build against another MPI, e.g. the MPICH build test):
+#   SPH_MPIEXEC     the launcher and its options, split on blanks
+#                   (default: mpiexec --allow-run-as-root --oversubscribe, Open MPI's)
+#   SPH_MPI_RANKS   the rank counts the equivalence cases run (default: 1 2 3 4)
 set -uo pipefail
 case_name="$1"; sph="$2"; src="$3"; work="$4"; nompi="${5:-}"
 scenes="$src/drivers/scenes"
-mpirun=(mpiexec --allow-run-as-root --oversubscribe)
+read -r -a mpirun <<< "${SPH_MPIEXEC:-mpiexec --allow-run-as-root --oversubscribe}"
+read -r -a ranks <<< "${SPH_MPI_RANKS:-1 2 3 4}"
 export OMP_NUM_THREADS=1 OMP_WAIT_POLICY=passive
 rm -rf "$work"; mkdir -p "$work"; cd "$work"
 
@@ -35,14 +40,14 @@ if a != b:
 PY
 }
 
-# equivalence NAME SCENE STEPS [--set ...]: 1..4 ranks and a plain run give identical
+# equivalence NAME SCENE STEPS [--set ...]: 1..4 ranks (SPH_MPI_RANKS) and a plain run give identical
 # snapshots and logs (and the build without MPI too, when given).
 equivalence() {
     local name="$1" scene="$2" steps="$3"; shift 3
     run 0 ref "$scene" --steps "$steps" --snapshot-every "$steps" "$@" > /dev/null || fail "plain run"
     local f; f=$(ls ref/*_$(printf %06d "$steps").h5) || fail "no snapshot"
     f=$(basename "$f"); local stem=${f%_*}
-    for p in 1 2 3 4; do
+    for p in "${ranks[@]}"; do
         run "$p" "p$p" "$scene" --steps "$steps" --snapshot-every "$steps" "$@" > /dev/null || fail "$p ranks"
         same_h5 "ref/$f" "p$p/$f"
         same_log "ref/${stem}_energy.csv" "p$p/${stem}_energy.csv"
@@ -192,7 +197,10 @@ restart)
 parallel_snapshot)
     # Snapshots written collectively by 3 ranks (parallel HDF5, one hyperslab a rank) equal
     # the plain run's, hold every particle in the global shape, and restart on 2 ranks.
-    ldd "$sph" | grep -q libhdf5_openmpi || fail "$sph is not linked with the Open MPI build of HDF5"
+    # ldd's output captured first: `ldd | grep -q` under pipefail fails when grep exits at
+    # the first match while ldd is still writing (SIGPIPE).
+    libs=$(ldd "$sph") || fail "ldd $sph"
+    grep -q libhdf5_openmpi <<< "$libs" || fail "$sph is not linked with the Open MPI build of HDF5"
     s="$scenes/dam_break_2d.yaml"
     run 0 ref "$s" --steps 50 --snapshot-every 25 > /dev/null || fail "plain run"
     run 3 p3 "$s" --steps 50 --snapshot-every 25 > /dev/null || fail "3 ranks"
