@@ -54,7 +54,7 @@ start_xvfb() {
         case "$num" in *[0-9]*) break ;; esac
         kill -0 "$xvfb_pid" 2>/dev/null || { cat "$xvfb_dir/log" >&2; fail "Xvfb exited before reporting a display"; }
         tries=$((tries + 1))
-        [ $tries -lt 300 ] || { cat "$xvfb_dir/log" >&2; fail "Xvfb reported no display within 30 s"; }
+        [ $tries -lt 600 ] || { cat "$xvfb_dir/log" >&2; fail "Xvfb reported no display within 60 s"; }
         sleep 0.1
     done
     DISPLAY=":$(printf '%s' "$num" | tr -dc 0-9)"
