@@ -50,14 +50,18 @@ start_xvfb() {
     xvfb_pid=$!
     tries=0
     while :; do
-        num=$(cat "$xvfb_dir/display" 2>/dev/null)
-        case "$num" in *[0-9]*) break ;; esac
+        # The number is complete once its line is (Xvfb writes "N\n").
+        if [ "$(wc -l < "$xvfb_dir/display")" -ge 1 ]; then
+            num=$(tr -dc 0-9 < "$xvfb_dir/display")
+            [ -n "$num" ] || fail "Xvfb reported no display number"
+            break
+        fi
         kill -0 "$xvfb_pid" 2>/dev/null || { cat "$xvfb_dir/log" >&2; fail "Xvfb exited before reporting a display"; }
         tries=$((tries + 1))
         [ $tries -lt 600 ] || { cat "$xvfb_dir/log" >&2; fail "Xvfb reported no display within 60 s"; }
         sleep 0.1
     done
-    DISPLAY=":$(printf '%s' "$num" | tr -dc 0-9)"
+    DISPLAY=":$num"
     export DISPLAY
 }
 pv() {
