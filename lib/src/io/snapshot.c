@@ -873,3 +873,11 @@ done:
     io_h5_quiet_end(&q);
     return st;
 }
+
+sph_status io_snapshot_verify(const char *path, sph_error *err)
+{
+    char *text = NULL;
+    sph_status st = io_snapshot_info(path, &text, err);
+    free(text);
+    return st;
+}

@@ -105,6 +105,10 @@ sph_status io_read_snapshot(const char *path, fields_registry *r, io_meta *m, ch
  * version, datasets with shapes and units. malloc'ed into *out. */
 sph_status io_snapshot_info(const char *path, char **out, sph_error *err);
 
+/* Whether a snapshot can be trusted for a restart: SPH_OK, or SPH_ERR_INPUT naming the file
+ * and what is wrong. Today: the file opens and its header and datasets read back. */
+sph_status io_snapshot_verify(const char *path, sph_error *err);
+
 #ifdef __cplusplus
 }
 #endif
