@@ -106,7 +106,9 @@ sph_status model_register_fields(sph_sim *sim)
              add_field(sim, &sim->f.acc, "acceleration", "m/s^2", FIELD_F64, dim,
                        FIELD_SORT | out_a) &&
              add_field(sim, &sim->f.vol, "volume", "m^3", FIELD_F64, 1, FIELD_SORT) &&
-             add_field(sim, &sim->f.pvol, "pressure_volume", "J", FIELD_F64, 1, FIELD_SORT) &&
+             /* the scheme's per-particle pressure term (p V, or p / rho^2): its unit is the
+              * scheme's */
+             add_field(sim, &sim->f.pvol, "pressure_term", "-", FIELD_F64, 1, FIELD_SORT) &&
              add_field(sim, &sim->f.nmask, "neighbour_mask", "1", FIELD_I64, NBR_MASK_WORDS, 0);
     if (ok && sim->model.walls) /* always written: a reader must tell walls from fluid */
         ok = add_field(sim, &sim->f.wall, "boundary", "1", FIELD_U8, 1, state);
