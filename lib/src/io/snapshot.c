@@ -322,6 +322,35 @@ typedef struct io_rows {
     int parallel;
 } io_rows;
 
+static size_t elem_size_of(fields_type t) { return t == FIELD_U8 ? 1 : 8; }
+
+/* The creation list of a particle dataset: chunks of whole rows, about IO_CHUNK_BYTES each
+ * (one chunk for a small run; 1e8 rows of positions make ~4600 chunks, few enough for the
+ * chunk index and large enough for parallel file systems), each with HDF5's Fletcher32
+ * checksum, which every read verifies. An empty dataset has no chunk to check: contiguous
+ * (H5P_DEFAULT). HDF5 >= 1.10.2 writes filtered datasets in parallel with collective
+ * transfers, which is what io_write_snapshot_parallel uses. -1 on failure. */
+#define IO_CHUNK_BYTES ((size_t)512 * 1024)
+static hid_t checksummed_layout(int rank, const hsize_t *dims, size_t elem)
+{
+    if (dims[0] == 0)
+        return H5P_DEFAULT;
+    const hsize_t row_bytes = (hsize_t)elem * (rank == 2 ? dims[1] : 1);
+    hsize_t chunk[2] = {IO_CHUNK_BYTES / (row_bytes ? row_bytes : 1), rank == 2 ? dims[1] : 1};
+    if (chunk[0] < 1)
+        chunk[0] = 1;
+    if (chunk[0] > dims[0])
+        chunk[0] = dims[0];
+    hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    if (dcpl < 0)
+        return -1;
+    if (H5Pset_chunk(dcpl, rank, chunk) < 0 || H5Pset_fletcher32(dcpl) < 0) {
+        H5Pclose(dcpl);
+        return -1;
+    }
+    return dcpl;
+}
+
 /* One dataset /particles/<name> (total x c, or total for c == 1) with its "unit" attribute;
  * this process writes its rows. In parallel every rank makes the same calls (dataset and
  * attribute creation are collective), and every rank takes part in the collective write
@@ -336,7 +365,12 @@ static sph_status write_dataset(h5_handles *h, const char *file, const char *nam
     hsize_t dims[2] = {(hsize_t)rows->total, (hsize_t)ncomp};
     if ((h->sp = H5Screate_simple(rank, dims, NULL)) < 0)
         return h5_fail(err, SPH_ERR_RUNTIME, "H5Screate_simple", file, what);
-    h->d = H5Dcreate2(h->g, name, file_type_of(type), h->sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    hid_t dcpl = checksummed_layout(rank, dims, elem_size_of(type));
+    if (dcpl < 0)
+        return h5_fail(err, SPH_ERR_RUNTIME, "H5Pset_fletcher32", file, what);
+    h->d = H5Dcreate2(h->g, name, file_type_of(type), h->sp, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    if (dcpl != H5P_DEFAULT)
+        H5Pclose(dcpl);
     if (h->d < 0)
         return h5_fail(err, SPH_ERR_RUNTIME, "H5Dcreate2", file, what);
     if (!rows->parallel) {
