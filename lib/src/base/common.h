@@ -54,6 +54,12 @@ double now_seconds(void);
 /* Duplicate a string with malloc (NULL on failure). */
 char *str_dup(const char *s);
 
+/* FNV-1a, 64 bits, of n bytes: the scene hash of a snapshot. It guards against accidents (a
+ * corrupted or swapped scene text, a restart with another scene), not against forgery, and
+ * for that a 64-bit hash of a few kilobytes of text is ample: two different scenes collide
+ * with probability ~2^-64. It is short, stable across platforms and needs no library. */
+uint64_t hash_fnv1a64(const void *data, size_t n);
+
 #ifdef __cplusplus
 }
 #endif

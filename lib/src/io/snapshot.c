@@ -2,6 +2,8 @@
 #include "io/snapshot.h"
 
 #include <inttypes.h>
+#include <limits.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,8 +14,16 @@
 #include "io/h5util.h"
 
 /* Root attributes with a fixed meaning; everything else at the root is an io_attr. */
-static const char *const fixed_attrs[] = {"time",       "step",       "dt",      "dimension",
-                                          "scene_name", "scene_text", "version", "particle_count"};
+static const char *const fixed_attrs[] = {"time",       "step",       "dt",
+                                          "dimension",  "scene_name", "scene_text",
+                                          "scene_hash", "version",    "particle_count"};
+
+/* The scene_hash attribute of a scene text: FNV-1a 64 (base/common.h) as 16 hex digits. */
+static void scene_hash_text(const char *text, char out[17])
+{
+    const char *t = text ? text : "";
+    snprintf(out, 17, "%016" PRIx64, hash_fnv1a64(t, strlen(t)));
+}
 
 static int is_fixed_attr(const char *name)
 {
@@ -464,10 +474,13 @@ static sph_status write_snapshot_file(const char *tmp, const fields_registry *r,
             goto fail;
         }
     }
-    const char *strs[3][2] = {{"scene_name", m->scene_name ? m->scene_name : ""},
+    char hash[17];
+    scene_hash_text(m->scene_text, hash);
+    const char *strs[4][2] = {{"scene_name", m->scene_name ? m->scene_name : ""},
                               {"scene_text", m->scene_text ? m->scene_text : ""},
+                              {"scene_hash", hash},
                               {"version", SPH_VERSION_STRING}};
-    for (int i = 0; i < 3; i++) {
+    for (int i = 0; i < 4; i++) {
         const char *failed = put_str_attr(h.f, strs[i][0], strs[i][1]);
         if (failed) {
             char what[80];
@@ -671,14 +684,229 @@ static int type_matches(hid_t t, fields_type type)
     return 0;
 }
 
+/* ---------------------------------------------------------------- checks on read */
+
+/* Restart attributes libsph writes that only make sense when > 0 (every numeric io_attr
+ * must moreover be finite). */
+static const char *const positive_attrs[] = {"next_id", "energy_quantum", "smoothing_length",
+                                             "kernel_support"};
+
+static sph_status check_version(const char *path, const char *version, sph_error *err)
+{
+    long v[3];
+    char tail;
+    if (!version)
+        return err_set(err, SPH_ERR_INPUT, "%s: attribute version missing (not a libsph snapshot)",
+                       path);
+    if (sscanf(version, "%ld.%ld.%ld%c", &v[0], &v[1], &v[2], &tail) != 3)
+        return err_set(err, SPH_ERR_INPUT, "%s: attribute version holds \"%s\" (MAJOR.MINOR.PATCH "
+                       "expected)", path, version);
+    /* The format changes only with the major version; a newer minor may add state this
+     * build would silently drop, so it is refused too. */
+    if (v[0] != SPH_VERSION_MAJOR)
+        return err_set(err, SPH_ERR_INPUT, "%s: attribute version: written by libsph %s, this is "
+                       "%s (another major version: another format)", path, version,
+                       SPH_VERSION_STRING);
+    if (v[1] > SPH_VERSION_MINOR)
+        return err_set(err, SPH_ERR_INPUT, "%s: attribute version: written by libsph %s, newer than "
+                       "this %s (its state may not be understood here; use libsph >= %s)",
+                       path, version, SPH_VERSION_STRING, version);
+    return SPH_OK;
+}
+
+/* The root attributes' ranges, the version and the scene hash. */
+static sph_status check_header(const char *path, hid_t f, const io_meta *m, int have_count,
+                               int64_t count, sph_error *err)
+{
+    char b[40];
+    if (!have_count)
+        return err_set(err, SPH_ERR_INPUT, "%s: attribute particle_count missing", path);
+    if (count < 0)
+        return err_set(err, SPH_ERR_INPUT, "%s: attribute particle_count holds %" PRId64
+                       " (must be >= 0)", path, count);
+    io_fmt_double(b, sizeof b, m->time);
+    if (!isfinite(m->time) || m->time < 0)
+        return err_set(err, SPH_ERR_INPUT, "%s: attribute time holds %s (must be finite and >= 0)",
+                       path, b);
+    io_fmt_double(b, sizeof b, m->dt);
+    if (!isfinite(m->dt) || !(m->dt > 0))
+        return err_set(err, SPH_ERR_INPUT, "%s: attribute dt holds %s (must be finite and > 0)",
+                       path, b);
+    if (m->step < 0)
+        return err_set(err, SPH_ERR_INPUT, "%s: attribute step holds %ld (must be >= 0)", path,
+                       m->step);
+    if (m->dim != 2 && m->dim != 3)
+        return err_set(err, SPH_ERR_INPUT, "%s: attribute dimension holds %d (must be 2 or 3)",
+                       path, m->dim);
+    char *version = get_str_attr(f, "version"), *hash = get_str_attr(f, "scene_hash");
+    sph_status st = check_version(path, version, err);
+    char want[17];
+    scene_hash_text(m->scene_text, want);
+    if (st == SPH_OK && !hash)
+        st = err_set(err, SPH_ERR_INPUT, "%s: attribute scene_hash missing", path);
+    else if (st == SPH_OK && strcmp(hash, want) != 0)
+        st = err_set(err, SPH_ERR_INPUT, "%s: attribute scene_hash holds %s but scene_text hashes "
+                     "to %s (the stored scene is corrupt)", path, hash, want);
+    free(version);
+    free(hash);
+    for (int i = 0; st == SPH_OK && i < m->nattrs; i++) {
+        const io_attr *a = &m->attrs[i];
+        int positive = 0;
+        for (size_t k = 0; k < sizeof positive_attrs / sizeof positive_attrs[0]; k++)
+            positive |= strcmp(a->name, positive_attrs[k]) == 0;
+        for (int j = 0; st == SPH_OK && j < a->count && a->is_int != IO_ATTR_STRING; j++) {
+            const double x = a->is_int == IO_ATTR_INT ? (double)a->l[j] : a->d[j];
+            if (a->is_int == IO_ATTR_INT)
+                snprintf(b, sizeof b, "%" PRId64, a->l[j]);
+            else
+                io_fmt_double(b, sizeof b, x);
+            if (!isfinite(x) || (positive && !(x > 0)))
+                st = err_set(err, SPH_ERR_INPUT, "%s: attribute %s holds %s (must be finite%s)",
+                             path, a->name, b, positive ? " and > 0" : "");
+        }
+    }
+    return st;
+}
+
+static int cmp_i64(const void *a, const void *b)
+{
+    const int64_t x = *(const int64_t *)a, y = *(const int64_t *)b;
+    return (x > y) - (x < y);
+}
+
+/* Ids of rows [first, first + n): >= 0, < next_id (when known, > 0) and unique among them. */
+static sph_status check_ids(const char *path, const int64_t *id, size_t n, size_t first,
+                            int64_t next_id, sph_error *err)
+{
+    for (size_t i = 0; i < n; i++)
+        if (id[i] < 0 || (next_id > 0 && id[i] >= next_id))
+            return err_set(err, SPH_ERR_INPUT, "%s: dataset /particles/id: row %zu holds %" PRId64
+                           " (ids must be >= 0 and < next_id %" PRId64 ")", path, first + i, id[i],
+                           next_id);
+    int64_t *s = n ? malloc(n * sizeof *s) : NULL;
+    if (n && !s)
+        return err_set(err, SPH_ERR_RUNTIME, "out of memory checking %s", path);
+    if (n)
+        memcpy(s, id, n * sizeof *s);
+    qsort(s, n, sizeof *s, cmp_i64);
+    sph_status st = SPH_OK;
+    for (size_t i = 1; i < n && st == SPH_OK; i++) {
+        if (s[i] != s[i - 1])
+            continue;
+        size_t r1 = 0, r2 = 0, k = 0;
+        while (k < n && id[k] != s[i])
+            k++;
+        r1 = k++;
+        while (k < n && id[k] != s[i])
+            k++;
+        r2 = k;
+        st = err_set(err, SPH_ERR_INPUT, "%s: dataset /particles/id: rows %zu and %zu both hold %"
+                     PRId64 " (ids must be unique)", path, first + r1, first + r2, s[i]);
+    }
+    free(s);
+    return st;
+}
+
+/* The values of the rows read: every float finite, masses > 0, ids valid, the index the row
+ * number. Rows are named by their number in the file. */
+static sph_status check_rows(const char *path, const fields_registry *r, size_t first,
+                             const io_meta *m, sph_error *err)
+{
+    const io_attr *na = io_meta_get(m, "next_id");
+    const int64_t next_id = na && na->is_int == IO_ATTR_INT ? na->l[0] : 0;
+    for (int i = 0; i < r->count; i++) {
+        const fields_desc *fd = &r->f[i];
+        if (!(fd->flags & FIELD_RESTART))
+            continue;
+        const size_t c = (size_t)fd->ncomp;
+        if (fd->type == FIELD_F64) {
+            const double *x = fd->data;
+            const int mass = strcmp(fd->name, "mass") == 0;
+            for (size_t k = 0; k < r->n * c; k++) {
+                if (isfinite(x[k]) && (!mass || x[k] > 0))
+                    continue;
+                char b[40], comp[32] = "";
+                io_fmt_double(b, sizeof b, x[k]);
+                if (c > 1)
+                    snprintf(comp, sizeof comp, " component %zu", k % c);
+                return err_set(err, SPH_ERR_INPUT, "%s: dataset /particles/%s: row %zu%s holds %s "
+                               "(%s must be %s)", path, fd->name, first + k / c, comp, b,
+                               mass ? "masses" : "values", mass ? "> 0 and finite" : "finite");
+            }
+        } else if (fd->type == FIELD_I64 && strcmp(fd->name, "id") == 0) {
+            sph_status st = check_ids(path, fd->data, r->n, first, next_id, err);
+            if (st != SPH_OK)
+                return st;
+        } else if (fd->type == FIELD_I64 && strcmp(fd->name, "index") == 0) {
+            const int64_t *x = fd->data;
+            for (size_t k = 0; k < r->n; k++)
+                if (x[k] != (int64_t)(first + k))
+                    return err_set(err, SPH_ERR_INPUT, "%s: dataset /particles/index: row %zu "
+                                   "holds %" PRId64 " (the index must be the row number)", path,
+                                   first + k, x[k]);
+        }
+    }
+    return SPH_OK;
+}
+
+/* Does the dataset carry HDF5's Fletcher32 checksum? */
+static int has_checksum(hid_t ds)
+{
+    hid_t dcpl = H5Dget_create_plist(ds);
+    if (dcpl < 0)
+        return 0;
+    unsigned flags = 0, cd[4];
+    size_t ncd = 4;
+    char name[32];
+    int yes = H5Pget_filter_by_id2(dcpl, H5Z_FILTER_FLETCHER32, &flags, &ncd, cd, sizeof name,
+                                   name, NULL) >= 0;
+    H5Pclose(dcpl);
+    return yes;
+}
+
+/* A failed H5Dread of a snapshot dataset: a checksum mismatch is a corrupt file (input),
+ * anything else the HDF5 call's own message. Runs right after the call (h5_fail). */
+static sph_status read_fail(sph_error *err, const char *path, const char *name)
+{
+    char detail[256] = "", what[96];
+    H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, first_error_cb, detail);
+    if (strstr(detail, "Fletcher32") || strstr(detail, "checksum"))
+        return err_set(err, SPH_ERR_INPUT, "%s: dataset /particles/%s: checksum mismatch (the data "
+                       "are corrupt: %s)", path, name, detail);
+    snprintf(what, sizeof what, "dataset /particles/%s", name);
+    return err_set(err, SPH_ERR_INPUT, "HDF5 H5Dread failed on %s (%s)%s%s", path, what,
+                   detail[0] ? ": " : "", detail);
+}
+
+/* Reads rows [first, first + *count) of the dataset into data (count x ncomp). */
+static herr_t read_rows(hid_t ds, hid_t mtype, int ncomp, hsize_t first, hsize_t count,
+                        void *data)
+{
+    hid_t fs = H5Dget_space(ds);
+    if (fs < 0)
+        return -1;
+    const int rank = H5Sget_simple_extent_ndims(fs);
+    hsize_t start[2] = {first, 0}, cnt[2] = {count, (hsize_t)ncomp};
+    hid_t ms = H5Screate_simple(rank, cnt, NULL);
+    herr_t rc = -1;
+    if (ms >= 0 && H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, cnt, NULL) >= 0)
+        rc = H5Dread(ds, mtype, ms, fs, H5P_DEFAULT, data);
+    if (ms >= 0)
+        H5Sclose(ms);
+    H5Sclose(fs);
+    return rc;
+}
+
+/* Reads rows [first, first + count) of a snapshot (count < 0: to the end). */
 static sph_status read_snapshot_file(const char *path, hid_t f, fields_registry *r, io_meta *m,
-                                     char **strings, sph_error *err)
+                                     char **strings, int64_t first, int64_t count,
+                                     sph_error *err)
 {
     sph_status st = SPH_OK;
     hid_t g = -1, ds[FIELDS_MAX];
     for (int i = 0; i < FIELDS_MAX; i++)
         ds[i] = -1;
-    int64_t step = 0, dim = 0, count = -1;
+    int64_t step = 0, dim = 0, total = -1;
     if (!io_h5_get_num_attr(f, "time", H5T_NATIVE_DOUBLE, &m->time) ||
         !io_h5_get_num_attr(f, "dt", H5T_NATIVE_DOUBLE, &m->dt) ||
         !io_h5_get_num_attr(f, "step", H5T_NATIVE_INT64, &step) ||
@@ -686,9 +914,9 @@ static sph_status read_snapshot_file(const char *path, hid_t f, fields_registry 
         return err_set(err, SPH_ERR_INPUT,
                        "%s: not a snapshot (root attributes time, dt, step, dimension required)",
                        path);
-    m->step = (long)step;
-    m->dim = (int)dim;
-    int have_count = io_h5_get_num_attr(f, "particle_count", H5T_NATIVE_INT64, &count) && count >= 0;
+    m->step = step < LONG_MIN ? LONG_MIN : step > LONG_MAX ? LONG_MAX : (long)step;
+    m->dim = dim < INT_MIN ? INT_MIN : dim > INT_MAX ? INT_MAX : (int)dim;
+    int have_count = io_h5_get_num_attr(f, "particle_count", H5T_NATIVE_INT64, &total);
 
     char *name = get_str_attr(f, "scene_name"), *text = get_str_attr(f, "scene_text");
     size_t ln = name ? strlen(name) : 0, lt = text ? strlen(text) : 0;
@@ -707,14 +935,19 @@ static sph_status read_snapshot_file(const char *path, hid_t f, fields_registry 
     m->scene_text = block + ln + 1;
 
     collect_attrs(f, m);
+    if ((st = check_header(path, f, m, have_count, total, err)) != SPH_OK)
+        return st;
+    const hsize_t n = (hsize_t)total;
+    if (first < 0 || (hsize_t)first > n || (count >= 0 && (hsize_t)count > n - (hsize_t)first))
+        return err_set(err, SPH_ERR_RUNTIME, "%s: rows %" PRId64 "+%" PRId64 " outside the %"
+                       PRId64 " of the snapshot", path, first, count, total);
+    const hsize_t rows = count < 0 ? n - (hsize_t)first : (hsize_t)count;
 
     /* Check every RESTART dataset before touching the registry. */
     if ((g = H5Gopen2(f, "particles", H5P_DEFAULT)) < 0) {
         st = err_set(err, SPH_ERR_INPUT, "%s: group /particles missing", path);
         goto done;
     }
-    hsize_t n = have_count ? (hsize_t)count : 0;
-    int n_known = have_count;
     for (int i = 0; i < r->count; i++) {
         const fields_desc *fd = &r->f[i];
         if (!(fd->flags & FIELD_RESTART))
@@ -740,35 +973,36 @@ static sph_status read_snapshot_file(const char *path, hid_t f, fields_registry 
             goto done;
         }
         hsize_t comps = rank == 1 ? 1 : dims[1];
-        int shape_ok = (rank == 1 || rank == 2) && comps == (hsize_t)fd->ncomp &&
-                       (!n_known || dims[0] == n);
-        if (!shape_ok) {
+        if (!((rank == 1 || rank == 2) && comps == (hsize_t)fd->ncomp && dims[0] == n)) {
             st = err_set(err, SPH_ERR_INPUT,
                          "%s: dataset /particles/%s shape mismatch (rank %d, %llu x %llu in the "
-                         "file; %llu x %d expected)",
+                         "file; %llu x %d expected: particle_count rows)",
                          path, fd->name, rank, (unsigned long long)dims[0],
                          (unsigned long long)comps, (unsigned long long)n, fd->ncomp);
             goto done;
         }
-        n = dims[0];
-        n_known = 1;
-    }
-    if ((uint64_t)n > SIZE_MAX || !fields_resize(r, (size_t)n)) {
-        st = err_set(err, SPH_ERR_RUNTIME, "%s: cannot hold %llu particles", path,
-                     (unsigned long long)n);
-        goto done;
-    }
-    for (int i = 0; i < r->count; i++) {
-        if (ds[i] < 0 || n == 0)
-            continue;
-        if (H5Dread(ds[i], mem_type_of(r->f[i].type), H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                    r->f[i].data) < 0) {
-            char what[96];
-            snprintf(what, sizeof what, "dataset /particles/%s", r->f[i].name);
-            st = h5_fail(err, SPH_ERR_RUNTIME, "H5Dread", path, what);
+        if (n > 0 && !has_checksum(ds[i])) {
+            st = err_set(err, SPH_ERR_INPUT, "%s: dataset /particles/%s carries no checksum "
+                         "(Fletcher32; written before libsph checked its snapshots?)", path,
+                         fd->name);
             goto done;
         }
     }
+    if ((uint64_t)rows > SIZE_MAX || !fields_resize(r, (size_t)rows)) {
+        st = err_set(err, SPH_ERR_RUNTIME, "%s: cannot hold %llu particles", path,
+                     (unsigned long long)rows);
+        goto done;
+    }
+    for (int i = 0; i < r->count; i++) {
+        if (ds[i] < 0 || rows == 0)
+            continue;
+        if (read_rows(ds[i], mem_type_of(r->f[i].type), r->f[i].ncomp, (hsize_t)first, rows,
+                      r->f[i].data) < 0) {
+            st = read_fail(err, path, r->f[i].name);
+            goto done;
+        }
+    }
+    st = check_rows(path, r, (size_t)first, m, err);
 done:
     for (int i = 0; i < FIELDS_MAX; i++)
         if (ds[i] >= 0)
@@ -778,8 +1012,10 @@ done:
     return st;
 }
 
-sph_status io_read_snapshot(const char *path, fields_registry *r, io_meta *m, char **strings,
-                            sph_error *err)
+/* Opens the file (read-only, default driver) and reads it as read_snapshot_file; on failure
+ * r holds no rows and m no strings. */
+static sph_status read_snapshot(const char *path, fields_registry *r, io_meta *m,
+                                char **strings, int64_t first, int64_t count, sph_error *err)
 {
     *strings = NULL;
     memset(m, 0, sizeof *m);
@@ -791,7 +1027,7 @@ sph_status io_read_snapshot(const char *path, fields_registry *r, io_meta *m, ch
     if (f < 0) {
         st = h5_fail(err, SPH_ERR_INPUT, "H5Fopen", path, NULL);
     } else {
-        st = read_snapshot_file(path, f, r, m, strings, err);
+        st = read_snapshot_file(path, f, r, m, strings, first, count, err);
         H5Fclose(f);
     }
     io_h5_quiet_end(&q);
@@ -799,8 +1035,21 @@ sph_status io_read_snapshot(const char *path, fields_registry *r, io_meta *m, ch
         free(*strings);
         *strings = NULL;
         m->scene_name = m->scene_text = "";
+        fields_resize(r, 0);
     }
     return st;
+}
+
+sph_status io_read_snapshot(const char *path, fields_registry *r, io_meta *m, char **strings,
+                            sph_error *err)
+{
+    return read_snapshot(path, r, m, strings, 0, -1, err);
+}
+
+sph_status io_read_snapshot_rows(const char *path, fields_registry *r, io_meta *m,
+                                 char **strings, int64_t first, int64_t count, sph_error *err)
+{
+    return read_snapshot(path, r, m, strings, first, count, err);
 }
 
 static herr_t info_dataset(hid_t g, const char *name, const H5L_info_t *li, void *data)
@@ -908,10 +1157,82 @@ done:
     return st;
 }
 
+/* One dataset of /particles as a RESTART field of the verify registry: every dataset of a
+ * snapshot is read and checked as if a restart needed it. */
+typedef struct verify_ctx {
+    fields_registry *r;
+    const char *path;
+    sph_error *err;
+    sph_status st;
+} verify_ctx;
+
+static herr_t verify_register(hid_t g, const char *name, const H5L_info_t *li, void *data)
+{
+    (void)li;
+    verify_ctx *v = data;
+    io_h5_obj d;
+    if (!io_h5_open_dataset(&d, g, name)) {
+        v->st = err_set(v->err, SPH_ERR_INPUT, "%s: /particles/%s does not open as a dataset",
+                        v->path, name);
+        return 1;
+    }
+    const fields_type types[3] = {FIELD_F64, FIELD_I64, FIELD_U8};
+    int type = -1;
+    for (int k = 0; k < 3 && d.t >= 0; k++)
+        if (type_matches(d.t, types[k]))
+            type = (int)types[k];
+    hsize_t dims[2] = {0, 1};
+    const int rank = d.sp >= 0 ? H5Sget_simple_extent_ndims(d.sp) : -1;
+    if (rank >= 1 && rank <= 2)
+        H5Sget_simple_extent_dims(d.sp, dims, NULL);
+    io_h5_close(&d);
+    if (type < 0 || rank < 1 || rank > 2 || dims[1] < 1 || dims[1] > 16) {
+        v->st = err_set(v->err, SPH_ERR_INPUT, "%s: dataset /particles/%s is not a libsph field "
+                        "(float64, int64 or uint8; N or N x 1..16)", v->path, name);
+        return 1;
+    }
+    if (fields_add(v->r, name, "1", (fields_type)type, rank == 1 ? 1 : (int)dims[1],
+                   FIELD_RESTART) < 0) {
+        v->st = err_set(v->err, SPH_ERR_INPUT, "%s: dataset /particles/%s: too many datasets or "
+                        "a duplicate name", v->path, name);
+        return 1;
+    }
+    return 0;
+}
+
 sph_status io_snapshot_verify(const char *path, sph_error *err)
 {
-    char *text = NULL;
-    sph_status st = io_snapshot_info(path, &text, err);
-    free(text);
-    return st;
+    fields_registry r;
+    fields_init(&r);
+    verify_ctx v = {&r, path, err, SPH_OK};
+    io_h5_quiet q;
+    io_h5_quiet_begin(&q);
+    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT), g = -1;
+    if (f < 0)
+        v.st = h5_fail(err, SPH_ERR_INPUT, "H5Fopen", path, NULL);
+    else if ((g = H5Gopen2(f, "particles", H5P_DEFAULT)) < 0)
+        v.st = err_set(err, SPH_ERR_INPUT, "%s: group /particles missing", path);
+    else {
+        hsize_t li = 0;
+        H5Literate(g, H5_INDEX_NAME, H5_ITER_INC, &li, verify_register, &v);
+    }
+    if (v.st == SPH_OK && fields_find(&r, "id") < 0)
+        v.st = err_set(err, SPH_ERR_INPUT, "%s: dataset /particles/id missing", path);
+    if (g >= 0)
+        H5Gclose(g);
+    if (f >= 0)
+        H5Fclose(f);
+    io_h5_quiet_end(&q);
+    io_meta *m = v.st == SPH_OK ? malloc(sizeof *m) : NULL;
+    if (v.st == SPH_OK && !m)
+        v.st = err_set(err, SPH_ERR_RUNTIME, "out of memory verifying %s", path);
+    char *strings = NULL;
+    if (v.st == SPH_OK)
+        v.st = io_read_snapshot(path, &r, m, &strings, err);
+    if (v.st == SPH_OK && !io_meta_get(m, "next_id"))
+        v.st = err_set(err, SPH_ERR_INPUT, "%s: attribute next_id missing", path);
+    free(strings);
+    free(m);
+    fields_free(&r);
+    return v.st;
 }

@@ -5,8 +5,15 @@
  * - A snapshot holds every field of the registry flagged OUTPUT or RESTART under
  *   /particles/<name> (N x ncomp, or N for ncomp == 1), with a "unit" attribute each, plus
  *   /particles/index (0..N-1, int64) for XDMF connectivity, and root attributes: time, step,
- *   dt, dimension, scene_name, scene_text, version, particle_count, and every io_attr the
- *   caller passes (restart state).
+ *   dt, dimension, scene_name, scene_text, scene_hash (FNV-1a 64 of scene_text, 16 hex
+ *   digits), version, particle_count, and every io_attr the caller passes (restart state).
+ * - Every non-empty particle dataset is chunked by whole rows and carries HDF5's Fletcher32
+ *   checksum, which HDF5 verifies on every read of a chunk (ParaView and h5py read it as
+ *   any dataset). Attributes are not checksummed: the reader range-checks every one it
+ *   uses, and the scene text is held against its scene_hash.
+ * - Nothing is read without being checked: a corrupt or out-of-range value is SPH_ERR_INPUT
+ *   naming the file and the attribute or dataset (and row), e.g.
+ *   "x_000003.h5: dataset /particles/mass: row 17 holds -1 (masses must be > 0 and finite)".
  * - The writer iterates the registry (fields flagged OUTPUT or RESTART); it keeps no list of
  *   its own. The reader checks every RESTART field (presence, type, shape) before it touches
  *   the registry.
@@ -14,7 +21,8 @@
  * - With several ranks and parallel HDF5 a snapshot is written by all ranks into one file
  *   (io_write_snapshot_parallel); its content (datasets, shapes, attributes, row order) is
  *   that of the one-rank file. io never names MPI: the MPI-IO property lists are set in
- *   comm. Reading needs no MPI: every reader opens the whole file with the default driver.
+ *   comm. Reading needs no MPI: every reader opens the file with the default driver and
+ *   reads the rows it is asked for (io_read_snapshot_rows reads one row range).
  * - io functions never exit or abort and keep no global mutable state; HDF5's own error
  *   printing is silenced for the duration of each call and restored afterwards, and
  *   failures are reported with the HDF5 call and file that failed:
@@ -59,7 +67,8 @@ typedef struct io_meta {
  * count is clamped to 1..16, names to 47 characters, strings to 63; a put beyond
  * IO_MAX_ATTRS attributes is ignored. io_meta_get returns NULL if absent.
  * Attribute names must not be one of the fixed root attributes (time, step, dt, dimension,
- * scene_name, scene_text, version, particle_count): io_write_snapshot rejects them. */
+ * scene_name, scene_text, scene_hash, version, particle_count): io_write_snapshot rejects
+ * them. */
 void io_meta_put_d(io_meta *m, const char *name, const double *v, int count);
 void io_meta_put_l(io_meta *m, const char *name, const int64_t *v, int count);
 void io_meta_put_s(io_meta *m, const char *name, const char *value);
@@ -67,8 +76,9 @@ const io_attr *io_meta_get(const io_meta *m, const char *name);
 
 /* Write <dir>/<name>_<step %06ld>.h5 (dir NULL or "" = current directory). `path_out` (may
  * be NULL, size >= 1024) receives the file name without the directory.
- * Storage: F64 as IEEE F64LE, I64 as STD_I64LE, U8 as STD_U8LE, contiguous, uncompressed.
- * Strings (unit, scene_name, scene_text, version, string io_attrs) are scalar variable-length
+ * Storage: F64 as IEEE F64LE, I64 as STD_I64LE, U8 as STD_U8LE, uncompressed, in chunks of
+ * whole rows of about 512 KiB with the Fletcher32 checksum (an empty dataset: contiguous).
+ * Strings (unit, scene_name, scene_text, scene_hash, version, string io_attrs) are scalar variable-length
  * UTF-8 string attributes: they live in the global heap, so the 64 KiB object-header limit on
  * attributes does not bound scene_text. Numeric io_attrs with count 1 are scalar attributes,
  * others 1-D arrays. The root attribute particle_count (int64) holds N. */
@@ -91,22 +101,36 @@ sph_status io_write_snapshot_parallel(const char *dir, const char *name,
                                       sph_error *err);
 
 /* Read a snapshot: every field already registered in `r` with FIELD_RESTART must be present
- * with the same type and ncomp (else SPH_ERR_INPUT naming the dataset); r is resized to N
- * and filled. Fields without FIELD_RESTART are not read (new elements are zero). Meta
- * attributes are read into m (scene_text and scene_name point to strings malloc'ed into
- * *strings, which the caller frees; "" when absent). time, step, dt and dimension are
- * required. Every other numeric root attribute with 1..16 values goes into m->attrs, and
- * every other string attribute shorter than 64 bytes as IO_ATTR_STRING. A file that cannot
- * be opened is SPH_ERR_INPUT; nothing in r changes unless all datasets pass the checks. */
+ * with the same type and ncomp and particle_count rows (else SPH_ERR_INPUT naming the
+ * dataset); r is resized to N and filled. Fields without FIELD_RESTART are not read (new
+ * elements are zero). Meta attributes are read into m (scene_text and scene_name point to
+ * strings malloc'ed into *strings, which the caller frees; "" when absent). time, step, dt,
+ * dimension, particle_count, version and scene_hash are required. Every other numeric root
+ * attribute with 1..16 values goes into m->attrs, and every other string attribute shorter
+ * than 64 bytes as IO_ATTR_STRING. Checked, each failure SPH_ERR_INPUT naming the file and
+ * what failed: the checksum of every chunk read; particle_count >= 0; time finite >= 0;
+ * step >= 0; dt finite > 0; dimension 2 or 3; the version (same major, not a newer minor);
+ * scene_hash; every numeric io_attr finite, and next_id, energy_quantum, smoothing_length,
+ * kernel_support > 0; in the rows read, every float64 value finite, masses > 0, ids >= 0,
+ * < next_id and unique, /particles/index (when read) the row number. A file that cannot be
+ * opened is SPH_ERR_INPUT; on any failure r holds no rows. */
 sph_status io_read_snapshot(const char *path, fields_registry *r, io_meta *m, char **strings,
                             sph_error *err);
+
+/* As io_read_snapshot, but only rows [first, first + count) of every RESTART dataset go
+ * into r (count < 0: to the last row); the checks of rows concern those rows (ids unique
+ * among them); messages name rows by their number in the file. */
+sph_status io_read_snapshot_rows(const char *path, fields_registry *r, io_meta *m,
+                                 char **strings, int64_t first, int64_t count, sph_error *err);
 
 /* Text header of a snapshot for `sph info`: time, step, particles, dimension, scene name,
  * version, datasets with shapes and units. malloc'ed into *out. */
 sph_status io_snapshot_info(const char *path, char **out, sph_error *err);
 
-/* Whether a snapshot can be trusted for a restart: SPH_OK, or SPH_ERR_INPUT naming the file
- * and what is wrong. Today: the file opens and its header and datasets read back. */
+/* Whether a snapshot can be trusted for a restart, without a scene: every dataset under
+ * /particles is read whole (so every chunk's checksum is verified) and held to the checks
+ * of io_read_snapshot as if a restart needed it; /particles/id and next_id must exist.
+ * SPH_OK, or SPH_ERR_INPUT naming the file and what is wrong. */
 sph_status io_snapshot_verify(const char *path, sph_error *err);
 
 #ifdef __cplusplus
