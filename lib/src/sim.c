@@ -151,11 +151,12 @@ static sph_status build_start(sph_sim *sim)
     return SPH_OK;
 }
 
-/* Every rank made (or read) every particle; the decomposition keeps each rank's own. */
+/* Every rank made (or read) every particle, and the decomposition keeps each rank's own;
+ * or a restart read each rank's own rows already (out.rows_spread). */
 static sph_status distribute(sph_sim *sim)
 {
     decomp_bind(&sim->dc, &sim->reg, &sim->grid, sim->f.pos, sim->sc.dim, sim->sc.file, &sim->err);
-    sph_status st = decomp_init(&sim->dc);
+    sph_status st = sim->out.rows_spread ? decomp_init_spread(&sim->dc) : decomp_init(&sim->dc);
     if (st != SPH_OK)
         return st;
     sim->dc.balanced_step = sim->clock.step;

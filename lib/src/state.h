@@ -112,6 +112,7 @@ typedef struct sim_outputs {
     double next_output_time;
     char *resolved; /* resolved scene with provenance comments (_used.yaml) */
     char *plain;    /* the same without comments (stored in snapshots) */
+    int rows_spread; /* the restart read only this rank's rows (decomp_init_spread) */
 } sim_outputs;
 
 struct sph_sim {

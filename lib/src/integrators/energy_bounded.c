@@ -201,6 +201,11 @@ static sph_status bounded_restore(sph_sim *sim, const io_meta *m, const char *pa
     if (!a)
         return err_set(&sim->err, SPH_ERR_INPUT, "%s: not an energy-bounded run's snapshot "
                        "(attribute energy_quantum missing)", path);
+    /* The fixed-point unit of every budget and carry: 0, negative or NaN would divide by
+     * it or flip every sign. */
+    if (a->is_int != IO_ATTR_DOUBLE || !isfinite(a->d[0]) || !(a->d[0] > 0))
+        return err_set(&sim->err, SPH_ERR_INPUT, "%s: attribute energy_quantum holds %g (must be "
+                       "finite and > 0)", path, a->is_int == IO_ATTR_DOUBLE ? a->d[0] : 0.0);
     ((bounded_data *)sim->integ_data)->scale.quantum = a->d[0];
     return SPH_OK;
 }

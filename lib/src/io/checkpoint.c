@@ -1,4 +1,5 @@
 /* checkpoint: see checkpoint.h. */
+#define _GNU_SOURCE /* memmem */
 #include "io/checkpoint.h"
 
 #include <stdio.h>
@@ -6,6 +7,8 @@
 #include <string.h>
 
 #include "base/comm.h"
+#include "particles/cells.h"
+#include "particles/decomp.h"
 #include "io/files.h"
 #include "integrators/integrator.h"
 #include "scene/scene.h"
@@ -211,18 +214,198 @@ sph_status checkpoint_open_outputs(sph_sim *sim, int append)
     return st;
 }
 
+/* ---------------------------------------------------------------- restart */
+
+/* Keys a restart may change without changing the physics: where and how often outputs go,
+ * when the run stops, the failure checks. */
+static int key_is_free(const char *key)
+{
+    return strncmp(key, "output.", 7) == 0 || strncmp(key, "checks.", 7) == 0 ||
+           strcmp(key, "run.end_time") == 0 || strcmp(key, "run.max_steps") == 0;
+}
+
+/* One line of a scene dump: its text without the provenance comment (len), the comment
+ * (NULL when none) and where the next line starts. */
+typedef struct dump_line {
+    const char *text, *comment, *next;
+    size_t len, comment_len;
+} dump_line;
+
+static dump_line next_line(const char *p)
+{
+    dump_line l = {p, NULL, NULL, 0, 0};
+    const char *eol = strchr(p, '\n');
+    size_t len = eol ? (size_t)(eol - p) : strlen(p);
+    l.next = p + len + (eol ? 1 : 0);
+    l.len = len;
+    for (size_t k = 0; k + 3 < len; k++)
+        if (p[k] == ' ' && p[k + 1] == ' ' && p[k + 2] == '#' && p[k + 3] == ' ') {
+            l.len = k;
+            l.comment = p + k + 4;
+            l.comment_len = len - k - 4;
+        }
+    return l;
+}
+
+/* The dotted key of a dump line ("fluid.blocks.lo"), from the keys of the lines above it
+ * at smaller indentation (stack[d] for depth d, two spaces a level; "- " opens an item). */
+static void line_key(const dump_line *l, char stack[8][64], char *key, size_t cap)
+{
+    size_t ind = 0;
+    while (ind < l->len && l->text[ind] == ' ')
+        ind++;
+    size_t k0 = ind;
+    if (k0 + 1 < l->len && l->text[k0] == '-' && l->text[k0 + 1] == ' ')
+        k0 += 2;
+    size_t k1 = k0;
+    while (k1 < l->len && l->text[k1] != ':')
+        k1++;
+    size_t depth = k0 / 2 < 8 ? k0 / 2 : 7;
+    snprintf(stack[depth], 64, "%.*s", (int)(k1 - k0), l->text + k0);
+    key[0] = '\0';
+    size_t used = 0;
+    for (size_t d = 0; d <= depth && used < cap; d++)
+        used += (size_t)snprintf(key + used, cap - used, "%s%s", d ? "." : "", stack[d]);
+}
+
+/* A scene given with --restart must be the snapshot's up to --set overrides and the keys
+ * that leave the physics alone (key_is_free): the resolved dump (with its provenance
+ * comments) is walked line by line against the stored plain text; a differing line is
+ * refused unless it came from --set or is a free key. Both texts come from scene_dump, so
+ * equal scenes give equal lines in the same order. */
+static sph_status check_restart_scene(sph_sim *sim, const char *path, const char *stored)
+{
+    if (!sim->out.resolved && !(sim->out.resolved = scene_dump(&sim->sc)))
+        return err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory (restart)");
+    char stack[8][64] = {{0}}, key[512];
+    const char *p = sim->out.resolved, *q = stored;
+    while (*p || *q) {
+        if (*p == '#') {
+            p = next_line(p).next;
+            continue;
+        }
+        dump_line a = next_line(p), b = next_line(q);
+        line_key(*p ? &a : &b, stack, key, sizeof key);
+        const int same = *p && *q && a.len == b.len && memcmp(a.text, b.text, a.len) == 0;
+        const int from_set = a.comment && a.comment_len >= 3 && memmem(a.comment, a.comment_len,
+                                                                       "set", 3) != NULL;
+        if (!same && !key_is_free(key) && !(*p && *q && from_set)) {
+            const char *va = memchr(a.text, ':', a.len), *vb = memchr(b.text, ':', b.len);
+            size_t la = va ? (size_t)(a.text + a.len - va) : 0,
+                   lb = vb ? (size_t)(b.text + b.len - vb) : 0;
+            return err_set(&sim->err, SPH_ERR_INPUT,
+                           "%s: the scene %s differs from the snapshot's: first differing "
+                           "key %s (%.*s here, %.*s in the snapshot); a restart may change "
+                           "only --set keys and output.*, run.end_time, run.max_steps, "
+                           "checks.*", path, sim->sc.file, key, *p ? (int)(la > 2 ? la - 2 : 0) : 6, *p ? va + 2 : "absent",
+                           *q ? (int)(lb > 2 ? lb - 2 : 0) : 6, *q ? vb + 2 : "absent");
+        }
+        p = a.next;
+        q = b.next;
+    }
+    return SPH_OK;
+}
+
+/* Which rows of the snapshot this rank reads. One rank: all. Several: rank 0 reads the
+ * positions and ids (checking them whole: finite, ids unique), finds each row's cell layer
+ * on the run's grid and the slab bounds decomp_init would set from them; the rows are in
+ * the global (cell, id) order, so rank r's particles are rows [split[r], split[r + 1]).
+ * Rank 0 broadcasts the split and every rank then reads only its rows. A file whose layers
+ * do not ascend (not written in that order) or a grid too small for the ranks makes every
+ * rank read all rows, as before, and decomp_init keep each rank's own (and report). */
+static sph_status restart_rows(sph_sim *sim, const char *path, int64_t *first, int64_t *count)
+{
+    const int P = comm_size(), me = comm_rank();
+    *first = 0;
+    *count = -1;
+    sim->out.rows_spread = 0;
+    if (P <= 1)
+        return SPH_OK;
+    int64_t *split = calloc((size_t)P + 2, sizeof *split); /* split[P + 1]: 1 = use it */
+    sph_status st = split ? SPH_OK : err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory (restart)");
+    if (st == SPH_OK && me == 0) {
+        fields_registry probe;
+        fields_init(&probe);
+        io_meta *m = malloc(sizeof *m);
+        char *strings = NULL;
+        const int L = sim->grid.nlayers;
+        int64_t *hist = calloc((size_t)L, sizeof *hist);
+        int *bounds = calloc((size_t)P + 1, sizeof *bounds);
+        if (!m || !hist || !bounds || fields_add(&probe, "position", "m", FIELD_F64, sim->sc.dim,
+                                                 FIELD_RESTART) < 0 ||
+            fields_add(&probe, "id", "1", FIELD_I64, 1, FIELD_RESTART) < 0)
+            st = err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory (restart)");
+        else
+            st = io_read_snapshot(path, &probe, m, &strings, &sim->err);
+        if (st == SPH_OK) {
+            const double *x = fields_data(&probe, 0);
+            int ascending = 1, prev = 0;
+            for (size_t i = 0; i < probe.n && ascending; i++) {
+                const int l = cells_layer_of(&sim->grid, x + i * (size_t)sim->sc.dim);
+                ascending = l >= prev;
+                hist[l]++;
+                prev = l;
+            }
+            if (ascending && decomp_split(hist, L, P, CELLS_REACH, bounds)) {
+                size_t i = 0;
+                prev = 0;
+                for (int r = 0; r <= P; r++) {
+                    while (i < probe.n &&
+                           cells_layer_of(&sim->grid, x + i * (size_t)sim->sc.dim) < bounds[r])
+                        i++;
+                    split[r] = r == P ? (int64_t)probe.n : (int64_t)i;
+                }
+                split[P + 1] = 1;
+            }
+        }
+        free(bounds);
+        free(hist);
+        free(strings);
+        free(m);
+        fields_free(&probe);
+    }
+    if ((st = comm_agree(st, &sim->err)) != SPH_OK) {
+        free(split);
+        return st;
+    }
+    comm_bcast_bytes(split, ((size_t)P + 2) * sizeof *split, 0);
+    if (split[P + 1]) {
+        *first = split[me];
+        *count = split[me + 1] - split[me];
+        sim->out.rows_spread = 1;
+    }
+    free(split);
+    return SPH_OK;
+}
+
 sph_status checkpoint_restore(sph_sim *sim, const char *path)
 {
     io_meta *m = calloc(1, sizeof *m);
     char *strings = NULL;
     if (!m)
         return err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory (restart)");
-    sph_status st = io_read_snapshot(path, &sim->reg, m, &strings, &sim->err);
-    if (st == SPH_OK) {
-        if (m->dim != sim->sc.dim)
-            st = err_set(&sim->err, SPH_ERR_INPUT, "%s: snapshot is %dD, scene is %dD", path, m->dim,
-                         sim->sc.dim);
-    }
+    /* The header first (every rank: attributes only), so a foreign scene or dimension is
+     * refused before any particle is read. */
+    fields_registry none;
+    fields_init(&none);
+    sph_status st = io_read_snapshot(path, &none, m, &strings, &sim->err);
+    fields_free(&none);
+    if (st == SPH_OK && m->dim != sim->sc.dim)
+        st = err_set(&sim->err, SPH_ERR_INPUT, "%s: snapshot is %dD, scene is %dD", path, m->dim,
+                     sim->sc.dim);
+    if (st == SPH_OK && !io_meta_get(m, "next_id"))
+        st = err_set(&sim->err, SPH_ERR_INPUT, "%s: not a libsph restartable snapshot "
+                     "(attribute next_id missing)", path);
+    if (st == SPH_OK)
+        st = check_restart_scene(sim, path, m->scene_text);
+    free(strings);
+    strings = NULL;
+    int64_t first = 0, count = -1;
+    st = comm_agree(st, &sim->err);
+    if (st == SPH_OK)
+        st = restart_rows(sim, path, &first, &count);
+    if (st == SPH_OK)
+        st = io_read_snapshot_rows(path, &sim->reg, m, &strings, first, count, &sim->err);
     if (st == SPH_OK) {
         sim->clock.time = m->time;
         sim->clock.dt = m->dt;
@@ -241,15 +424,12 @@ sph_status checkpoint_restore(sph_sim *sim, const char *path)
             sim->model.mass0 = a->d[0];
         if ((a = io_meta_get(m, "next_output_time")))
             sim->out.next_output_time = a->d[0];
-        if (!io_meta_get(m, "next_id"))
-            st = err_set(&sim->err, SPH_ERR_INPUT, "%s: not a libsph restartable snapshot "
-                         "(attribute next_id missing)", path);
-        else if (sim->integ->restore) /* the integrator's own restart state */
+        if (sim->integ->restore) /* the integrator's own restart state */
             st = sim->integ->restore(sim, m, path);
     }
     free(strings);
     free(m);
-    return st;
+    return comm_agree(st, &sim->err);
 }
 
 int checkpoint_due(sph_sim *sim)

@@ -139,7 +139,9 @@ void decomp_keep_own(decomp_state *dc)
     free(keep);
 }
 
-sph_status decomp_init(decomp_state *dc)
+/* spread: each rank holds a disjoint part of the particles (sum the histograms), else every
+ * rank holds all of them (its histogram is the global one). */
+static sph_status init_bounds(decomp_state *dc, int spread)
 {
     dc->nranks = comm_size();
     dc->rank = comm_rank();
@@ -150,14 +152,19 @@ sph_status decomp_init(decomp_state *dc)
         free(hist);
         return err_set(dc->err, SPH_ERR_RUNTIME, "out of memory (decomposition)");
     }
-    /* Every rank holds every particle here: its own histogram is the global one. */
     local_histogram(dc, hist);
+    if (spread)
+        comm_sum_l_array(hist, dc->grid->nlayers);
     sph_status st = set_bounds_from(dc, hist);
     free(hist);
     if (st == SPH_OK)
         decomp_keep_own(dc);
     return st;
 }
+
+sph_status decomp_init(decomp_state *dc) { return init_bounds(dc, 0); }
+
+sph_status decomp_init_spread(decomp_state *dc) { return init_bounds(dc, 1); }
 
 sph_status decomp_balance(decomp_state *dc)
 {

@@ -55,6 +55,9 @@ int decomp_split(const int64_t *hist, int nlayers, int P, int min_layers, int *b
 /* Sets up the first bounds (along dc->slab_axis, set by the caller) from the particles every rank holds now (all
  * of them, at init or restart), then keeps only this rank's. */
 sph_status decomp_init(decomp_state *dc);
+/* The same bounds when each rank holds a disjoint part of the particles instead (a restart
+ * that read only its own rows): the histogram is summed over ranks first. */
+sph_status decomp_init_spread(decomp_state *dc);
 /* Recomputes the bounds from the global histogram (every balance_interval steps). */
 sph_status decomp_balance(decomp_state *dc);
 /* Sends every owned particle outside this rank's slab to its owner (all FIELD_SORT fields). */
