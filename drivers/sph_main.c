@@ -3,7 +3,7 @@
  *   sph run [SCENE.yaml] [--out DIR] [--set KEY=VALUE ...] [--steps N]
  *           [--snapshot-every N] [--restart FILE.h5] [--quiet]
  *   sph check SCENE.yaml [--set KEY=VALUE ...]
- *   sph info FILE.h5
+ *   sph info FILE.h5 [--verify]
  *   sph --help | --version
  *
  * Exit codes: 0 success, 1 runtime failure (blow-up, I/O), 2 bad input or usage.
@@ -31,8 +31,9 @@ static const char *usage_text =
     "      --timings prints the seconds spent per stage (rank 0's) when the run ends.\n"
     "  sph check SCENE.yaml [--set KEY=VALUE ...]\n"
     "      Validate a scene and print every resolved key and where its value came from.\n"
-    "  sph info FILE.h5\n"
-    "      Print a snapshot's header.\n"
+    "  sph info FILE.h5 [--verify]\n"
+    "      Print a snapshot's header. --verify also reads every dataset and checks its\n"
+    "      checksum and the ranges a restart needs (exit 2 naming what is wrong).\n"
     "  sph --help | --version\n"
     "exit codes: 0 ok, 1 runtime failure, 2 bad input or usage\n";
 
@@ -257,16 +258,33 @@ static int cmd_check(int argc, char **argv)
 
 static int cmd_info(int argc, char **argv)
 {
-    if (argc != 3)
+    const char *file = NULL;
+    int verify = 0;
+    for (int i = 2; i < argc; i++) {
+        if (strcmp(argv[i], "--verify") == 0)
+            verify = 1;
+        else if (argv[i][0] == '-' && argv[i][1] == '-')
+            return usage_error("unknown option", argv[i]);
+        else if (file)
+            return usage_error("info needs exactly one snapshot file", argv[i]);
+        else
+            file = argv[i];
+    }
+    if (!file)
         return usage_error("info needs exactly one snapshot file", NULL);
     char *text = NULL, err[1024];
-    sph_status st = sph_snapshot_info(argv[2], &text, err, sizeof err);
+    sph_status st = sph_snapshot_info(file, &text, err, sizeof err);
+    if (st == SPH_OK) {
+        fputs(text, stdout);
+        free(text);
+    }
+    /* The header is printed even when the data fail: it says what the file claims. */
+    if (st == SPH_OK && verify && (st = sph_snapshot_verify(file, err, sizeof err)) == SPH_OK)
+        printf("verified: checksums and ranges OK\n");
     if (st != SPH_OK) {
         fprintf(stderr, "sph: error: %s\n", err);
         return st == SPH_ERR_INPUT ? 2 : 1;
     }
-    fputs(text, stdout);
-    free(text);
     return 0;
 }
 

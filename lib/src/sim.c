@@ -394,3 +394,13 @@ sph_status sph_snapshot_info(const char *path, char **out, char *err, size_t err
         snprintf(err, errlen, "%s", e.msg);
     return st;
 }
+
+sph_status sph_snapshot_verify(const char *path, char *err, size_t errlen)
+{
+    sph_error e;
+    e.msg[0] = '\0';
+    sph_status st = io_snapshot_verify(path, &e);
+    if (st != SPH_OK && err && errlen)
+        snprintf(err, errlen, "%s", e.msg);
+    return st;
+}

@@ -119,6 +119,11 @@ sph_status sph_sim_field(const sph_sim *sim, const char *name, const void **data
  * (malloc'ed, caller frees). */
 sph_status sph_snapshot_info(const char *path, char **out, char *err, size_t errlen);
 
+/* Whether a snapshot can be trusted for a restart, without a scene (`sph info --verify`):
+ * every dataset's checksum and every attribute's and value's range. SPH_OK, or
+ * SPH_ERR_INPUT with the file and what is wrong in err. */
+sph_status sph_snapshot_verify(const char *path, char *err, size_t errlen);
+
 #ifdef __cplusplus
 }
 #endif

@@ -865,11 +865,11 @@ static int has_checksum(hid_t ds)
 }
 
 /* A failed H5Dread of a snapshot dataset: a checksum mismatch is a corrupt file (input),
- * anything else the HDF5 call's own message. Runs right after the call (h5_fail). */
-static sph_status read_fail(sph_error *err, const char *path, const char *name)
+ * anything else the HDF5 call's own message (detail, from read_rows). */
+static sph_status read_fail(sph_error *err, const char *path, const char *name,
+                            const char *detail)
 {
-    char detail[256] = "", what[96];
-    H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, first_error_cb, detail);
+    char what[96];
     if (strstr(detail, "Fletcher32") || strstr(detail, "checksum"))
         return err_set(err, SPH_ERR_INPUT, "%s: dataset /particles/%s: checksum mismatch (the data "
                        "are corrupt: %s)", path, name, detail);
@@ -878,9 +878,10 @@ static sph_status read_fail(sph_error *err, const char *path, const char *name)
                    detail[0] ? ": " : "", detail);
 }
 
-/* Reads rows [first, first + *count) of the dataset into data (count x ncomp). */
+/* Reads rows [first, first + count) of the dataset into data (count x ncomp); on failure
+ * detail (256 bytes) gets the innermost HDF5 message, taken before any other call clears it. */
 static herr_t read_rows(hid_t ds, hid_t mtype, int ncomp, hsize_t first, hsize_t count,
-                        void *data)
+                        void *data, char *detail)
 {
     hid_t fs = H5Dget_space(ds);
     if (fs < 0)
@@ -891,6 +892,8 @@ static herr_t read_rows(hid_t ds, hid_t mtype, int ncomp, hsize_t first, hsize_t
     herr_t rc = -1;
     if (ms >= 0 && H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, cnt, NULL) >= 0)
         rc = H5Dread(ds, mtype, ms, fs, H5P_DEFAULT, data);
+    if (rc < 0)
+        H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, first_error_cb, detail);
     if (ms >= 0)
         H5Sclose(ms);
     H5Sclose(fs);
@@ -996,9 +999,10 @@ static sph_status read_snapshot_file(const char *path, hid_t f, fields_registry 
     for (int i = 0; i < r->count; i++) {
         if (ds[i] < 0 || rows == 0)
             continue;
+        char detail[256] = "";
         if (read_rows(ds[i], mem_type_of(r->f[i].type), r->f[i].ncomp, (hsize_t)first, rows,
-                      r->f[i].data) < 0) {
-            st = read_fail(err, path, r->f[i].name);
+                      r->f[i].data, detail) < 0) {
+            st = read_fail(err, path, r->f[i].name, detail);
             goto done;
         }
     }
