@@ -807,8 +807,22 @@ static sph_status check_ids(const char *path, const int64_t *id, size_t n, size_
     return st;
 }
 
-/* The values of the rows read: every float finite, masses > 0, ids valid, the index the row
- * number. Rows are named by their number in the file. */
+/* The float64 datasets of the particle state that must be finite (a restart would carry a
+ * NaN or infinity into every neighbour sum); masses moreover > 0. Other float64 datasets
+ * are the caller's (any bits round-trip). */
+static const char *const finite_fields[] = {"position", "velocity", "velocity_half", "mass",
+                                            "density", "internal_energy"};
+
+static int must_be_finite(const char *name)
+{
+    for (size_t k = 0; k < sizeof finite_fields / sizeof finite_fields[0]; k++)
+        if (strcmp(name, finite_fields[k]) == 0)
+            return 1;
+    return 0;
+}
+
+/* The values of the rows read: the state's floats finite, masses > 0, ids valid, the index
+ * the row number. Rows are named by their number in the file. */
 static sph_status check_rows(const char *path, const fields_registry *r, size_t first,
                              const io_meta *m, sph_error *err)
 {
@@ -819,7 +833,7 @@ static sph_status check_rows(const char *path, const fields_registry *r, size_t 
         if (!(fd->flags & FIELD_RESTART))
             continue;
         const size_t c = (size_t)fd->ncomp;
-        if (fd->type == FIELD_F64) {
+        if (fd->type == FIELD_F64 && must_be_finite(fd->name)) {
             const double *x = fd->data;
             const int mass = strcmp(fd->name, "mass") == 0;
             for (size_t k = 0; k < r->n * c; k++) {
@@ -831,7 +845,7 @@ static sph_status check_rows(const char *path, const fields_registry *r, size_t 
                     snprintf(comp, sizeof comp, " component %zu", k % c);
                 return err_set(err, SPH_ERR_INPUT, "%s: dataset /particles/%s: row %zu%s holds %s "
                                "(%s must be %s)", path, fd->name, first + k / c, comp, b,
-                               mass ? "masses" : "values", mass ? "> 0 and finite" : "finite");
+                               mass ? "masses" : "its values", mass ? "> 0 and finite" : "finite");
             }
         } else if (fd->type == FIELD_I64 && strcmp(fd->name, "id") == 0) {
             sph_status st = check_ids(path, fd->data, r->n, first, next_id, err);

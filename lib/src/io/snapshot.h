@@ -111,7 +111,8 @@ sph_status io_write_snapshot_parallel(const char *dir, const char *name,
  * what failed: the checksum of every chunk read; particle_count >= 0; time finite >= 0;
  * step >= 0; dt finite > 0; dimension 2 or 3; the version (same major, not a newer minor);
  * scene_hash; every numeric io_attr finite, and next_id, energy_quantum, smoothing_length,
- * kernel_support > 0; in the rows read, every float64 value finite, masses > 0, ids >= 0,
+ * kernel_support > 0; in the rows read, position, velocity, velocity_half, mass, density
+ * and internal_energy finite, masses > 0, ids >= 0,
  * < next_id and unique, /particles/index (when read) the row number. A file that cannot be
  * opened is SPH_ERR_INPUT; on any failure r holds no rows. */
 sph_status io_read_snapshot(const char *path, fields_registry *r, io_meta *m, char **strings,
