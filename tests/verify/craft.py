@@ -1,0 +1,98 @@
+#!/usr/bin/python3
+"""Crafted snapshots for tests/test_verify.cpp: copy SRC to DST and break one thing.
+
+    craft.py SRC DST CASE
+
+CASE is one of the names in CASES below (an attribute or a dataset value made out of
+range, with the datasets' checksums kept valid: h5py recomputes Fletcher32 on write), or
+flip:NAME, which flips one bit in the middle of the first chunk of /particles/NAME on disk
+(the checksum no longer matches). Prints nothing; exits 1 on a bad CASE."""
+import shutil
+import sys
+
+import h5py
+import numpy as np
+
+
+def set_attr(name, value):
+    def apply(f):
+        f.attrs[name] = value
+    return apply
+
+
+def set_rows(name, fn):
+    def apply(f):
+        d = f["particles"][name]
+        v = d[...]
+        fn(v)
+        d[...] = v
+    return apply
+
+
+def all_ids_zero(v):
+    v[:] = 0
+
+
+def id_at_next_id(f):
+    d = f["particles/id"]
+    v = d[...]
+    v[5] = int(f.attrs["next_id"])
+    d[...] = v
+
+
+def another_scene_text(f):
+    f.attrs["scene_text"] = str(f.attrs["scene_text"]).replace("xsph_eps: 0.4", "xsph_eps: 0.3")
+
+
+CASES = {
+    "mass_negative": set_rows("mass", lambda v: v.__setitem__(17, -1.0)),
+    "mass_nan": set_rows("mass", lambda v: v.__setitem__(3, np.nan)),
+    "position_nan": set_rows("position", lambda v: v.__setitem__((3, 1), np.nan)),
+    "velocity_inf": set_rows("velocity", lambda v: v.__setitem__((4, 0), np.inf)),
+    "ids_all_zero": set_rows("id", all_ids_zero),
+    "id_negative": set_rows("id", lambda v: v.__setitem__(2, -3)),
+    "id_at_next_id": id_at_next_id,
+    "particle_count_negative": set_attr("particle_count", np.int64(-1)),
+    "particle_count_wrong": set_attr("particle_count", np.int64(5)),
+    "time_nan": set_attr("time", np.float64("nan")),
+    "time_negative": set_attr("time", np.float64(-1.0)),
+    "step_negative": set_attr("step", np.int64(-5)),
+    "dt_zero": set_attr("dt", np.float64(0.0)),
+    "dt_inf": set_attr("dt", np.float64("inf")),
+    "energy_quantum_zero": set_attr("energy_quantum", np.float64(0.0)),
+    "energy_quantum_nan": set_attr("energy_quantum", np.float64("nan")),
+    "next_id_zero": set_attr("next_id", np.int64(0)),
+    "version_major": set_attr("version", "99.0.0"),
+    "version_minor": set_attr("version", "0.99.0"),
+    "version_garbage": set_attr("version", "banana"),
+    "dimension_four": set_attr("dimension", np.int64(4)),
+    "scene_text_swapped": another_scene_text,
+}
+
+
+def flip(path, name):
+    with h5py.File(path, "r") as f:
+        info = f["particles"][name].id.get_chunk_info(0)
+    with open(path, "r+b") as fh:
+        off = info.byte_offset + info.size // 2
+        fh.seek(off)
+        b = fh.read(1)
+        fh.seek(off)
+        fh.write(bytes([b[0] ^ 0x10]))
+
+
+def main():
+    src, dst, case = sys.argv[1:4]
+    shutil.copy(src, dst)
+    if case.startswith("flip:"):
+        flip(dst, case[5:])
+    elif case in CASES:
+        with h5py.File(dst, "r+") as f:
+            CASES[case](f)
+    else:
+        print("unknown case " + case, file=sys.stderr)
+        sys.exit(1)
+
+
+if __name__ == "__main__":
+    main()
