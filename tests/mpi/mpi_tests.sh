@@ -194,6 +194,35 @@ restart)
     same_h5 late/block_in_box_000300.h5 late4/block_in_box_000300.h5
     echo "restart: 2 ranks -> 3 ranks and -> 1 rank, and 1 -> 4 ranks with empty ranks, continue bit-identically"
     ;;
+verify)
+    # Every snapshot 3 ranks write together (Fletcher32 chunks, collective) verifies; a
+    # restart on 3 ranks, each reading only its own rows, refuses a flipped file, a bad value
+    # in the last rank's rows and a foreign scene, with exit 2 and one message, and restarts a
+    # good file as the uninterrupted run continues.
+    s="$scenes/block_in_box.yaml"
+    run 3 p3 "$s" --steps 20 --snapshot-every 10 > /dev/null || fail "3 ranks"
+    for f in p3/*.h5; do
+        out=$("$sph" info "$f" --verify) || fail "$f: sph info --verify exit $?"
+        grep -q "verified: checksums and ranges OK" <<< "$out" || fail "$f does not verify"
+    done
+    craft() { /usr/bin/python3 "$src/tests/verify/craft.py" p3/block_in_box_000010.h5 "$1" "$2" || fail "craft $2"; }
+    refused() { # refused FILE MESSAGE [SCENE]: a restart on 3 ranks exits 2 saying MESSAGE once
+        local rc=0
+        run 3 "out_$1" ${3:-} --restart "$1" --steps 2 > /dev/null 2> "err_$1" || rc=$?
+        [ "$rc" = 2 ] || { cat "err_$1" >&2; fail "restart from $1: exit $rc, 2 expected"; }
+        [ "$(grep -c -- "$2" "err_$1")" = 1 ] || { cat "err_$1" >&2; fail "restart from $1: not one '$2'"; }
+    }
+    craft flip.h5 flip:velocity
+    refused flip.h5 "dataset /particles/velocity: checksum mismatch"
+    craft last.h5 mass_last_negative
+    n=$(/usr/bin/python3 -c "import h5py; print(int(h5py.File('last.h5')['/'].attrs['particle_count']) - 1)")
+    refused last.h5 "dataset /particles/mass: row $n holds -1"
+    cp p3/block_in_box_000010.h5 good.h5
+    refused good.h5 "first differing key scene.name" "$scenes/dam_break_2d.yaml"
+    run 3 q3 --restart p3/block_in_box_000010.h5 --steps 10 --snapshot-every 10 > /dev/null || fail "restart on 3"
+    same_h5 p3/block_in_box_000020.h5 q3/block_in_box_000020.h5
+    echo "verify: 3-rank snapshots verify; 3-rank restarts refuse a flip, a bad last row, a foreign scene"
+    ;;
 parallel_snapshot)
     # Snapshots written collectively by 3 ranks (parallel HDF5, one hyperslab a rank) equal
     # the plain run's, hold every particle in the global shape, and restart on 2 ranks.

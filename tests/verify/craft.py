@@ -46,6 +46,7 @@ def another_scene_text(f):
 
 CASES = {
     "mass_negative": set_rows("mass", lambda v: v.__setitem__(17, -1.0)),
+    "mass_last_negative": set_rows("mass", lambda v: v.__setitem__(-1, -1.0)),
     "mass_nan": set_rows("mass", lambda v: v.__setitem__(3, np.nan)),
     "position_nan": set_rows("position", lambda v: v.__setitem__((3, 1), np.nan)),
     "velocity_inf": set_rows("velocity", lambda v: v.__setitem__((4, 0), np.inf)),
