@@ -9,6 +9,16 @@
  *   (cell, id) order, whatever the rank count.
  * - The scene stored in a snapshot is the resolved dump without its provenance comments, so
  *   a run restarted from it stores the very same text again.
+ * - A restart trusts nothing it reads: io_read_snapshot checks checksums and ranges (see
+ *   snapshot.h), and a scene file given with the snapshot must hold the snapshot's scene up
+ *   to --set keys and the keys that leave the physics alone (output.*, run.end_time,
+ *   run.max_steps, checks.*); every refusal is SPH_ERR_INPUT naming the file and what.
+ * - What each rank reads on a restart: every rank the root attributes (the scene text
+ *   among them); with several ranks, rank 0 the positions and ids of every row (to check
+ *   the ids' uniqueness and find the slab split: the rows are in the global (cell, id)
+ *   order, so a rank's particles are one row range), and then every rank only the rows of
+ *   its own slab of every RESTART dataset. A file whose rows are not in that order is read
+ *   whole by every rank, as a one-rank file is. The state is the same bits either way.
  * - Every function here is collective under MPI and returns the same status on every rank;
  *   rank 0 alone writes the series, the log and the resolved scene. */
 #ifndef SPH_CHECKPOINT_H
