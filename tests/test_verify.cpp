@@ -174,7 +174,8 @@ TEST_F(Verify, SetOnlyAndFreeKeyDifferencesAreAccepted)
     // Keys that leave the physics alone may differ in the file itself.
     const std::string edited = dir + "/block_in_box_free.yaml";
     ASSERT_EQ(run("sed -e 's/end_time: 4/end_time: 5/' -e 's/interval: 0.04/interval: 0.1/' " +
-                  scene("block_in_box") + " > " + edited),
+                  scene("block_in_box") + " > " + edited +
+                  " && printf 'decomposition:\\n  balance_interval: 5\\n' >> " + edited),
               0);
     EXPECT_EQ(restart(snap, edited, &out), 0) << out;
 }

@@ -217,11 +217,13 @@ sph_status checkpoint_open_outputs(sph_sim *sim, int append)
 /* ---------------------------------------------------------------- restart */
 
 /* Keys a restart may change without changing the physics: where and how often outputs go,
- * when the run stops, the failure checks. */
+ * when the run stops, the failure checks, and the decomposition (the results are the same
+ * bits for any slab axis and balance interval: the determinism invariant). */
 static int key_is_free(const char *key)
 {
     return strncmp(key, "output.", 7) == 0 || strncmp(key, "checks.", 7) == 0 ||
-           strcmp(key, "run.end_time") == 0 || strcmp(key, "run.max_steps") == 0;
+           strncmp(key, "decomposition.", 14) == 0 || strcmp(key, "run.end_time") == 0 ||
+           strcmp(key, "run.max_steps") == 0;
 }
 
 /* One line of a scene dump: its text without the provenance comment (len), the comment
@@ -297,7 +299,7 @@ static sph_status check_restart_scene(sph_sim *sim, const char *path, const char
                            "%s: the scene %s differs from the snapshot's: first differing "
                            "key %s (%.*s here, %.*s in the snapshot); a restart may change "
                            "only --set keys and output.*, run.end_time, run.max_steps, "
-                           "checks.*", path, sim->sc.file, key, *p ? (int)(la > 2 ? la - 2 : 0) : 6, *p ? va + 2 : "absent",
+                           "checks.*, decomposition.*", path, sim->sc.file, key, *p ? (int)(la > 2 ? la - 2 : 0) : 6, *p ? va + 2 : "absent",
                            *q ? (int)(lb > 2 ? lb - 2 : 0) : 6, *q ? vb + 2 : "absent");
         }
         p = a.next;

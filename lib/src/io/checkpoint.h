@@ -12,7 +12,7 @@
  * - A restart trusts nothing it reads: io_read_snapshot checks checksums and ranges (see
  *   snapshot.h), and a scene file given with the snapshot must hold the snapshot's scene up
  *   to --set keys and the keys that leave the physics alone (output.*, run.end_time,
- *   run.max_steps, checks.*); every refusal is SPH_ERR_INPUT naming the file and what.
+ *   run.max_steps, checks.*, decomposition.*); every refusal is SPH_ERR_INPUT naming the file and what.
  * - What each rank reads on a restart: every rank the root attributes (the scene text
  *   among them); with several ranks, rank 0 the positions and ids of every row (to check
  *   the ids' uniqueness and find the slab split: the rows are in the global (cell, id)
