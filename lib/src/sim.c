@@ -151,11 +151,12 @@ static sph_status build_start(sph_sim *sim)
     return SPH_OK;
 }
 
-/* Every rank made (or read) every particle; the decomposition keeps each rank's own. */
+/* Every rank made (or read) every particle, and the decomposition keeps each rank's own;
+ * or a restart read each rank's own rows already (out.rows_spread). */
 static sph_status distribute(sph_sim *sim)
 {
     decomp_bind(&sim->dc, &sim->reg, &sim->grid, sim->f.pos, sim->sc.dim, sim->sc.file, &sim->err);
-    sph_status st = decomp_init(&sim->dc);
+    sph_status st = sim->out.rows_spread ? decomp_init_spread(&sim->dc) : decomp_init(&sim->dc);
     if (st != SPH_OK)
         return st;
     sim->dc.balanced_step = sim->clock.step;
@@ -389,6 +390,16 @@ sph_status sph_snapshot_info(const char *path, char **out, char *err, size_t err
     sph_error e;
     e.msg[0] = '\0';
     sph_status st = io_snapshot_info(path, out, &e);
+    if (st != SPH_OK && err && errlen)
+        snprintf(err, errlen, "%s", e.msg);
+    return st;
+}
+
+sph_status sph_snapshot_verify(const char *path, char *err, size_t errlen)
+{
+    sph_error e;
+    e.msg[0] = '\0';
+    sph_status st = io_snapshot_verify(path, &e);
     if (st != SPH_OK && err && errlen)
         snprintf(err, errlen, "%s", e.msg);
     return st;
