@@ -320,7 +320,7 @@ static sph_sim *build_sim(const bench_config *cfg, double spacing, long run_step
         sph_sim_destroy(sim);
         return NULL;
     }
-    sph_run_options opt = {NULL, run_steps, 0, 0};
+    sph_run_options opt = {NULL, run_steps, 0, 0, 0};
     if (sph_sim_init(sim, &opt, NULL) != SPH_OK) {
         fprintf(stderr, "bench_throughput: init: %s\n", sph_sim_error(sim));
         sph_sim_destroy(sim);

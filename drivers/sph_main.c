@@ -1,13 +1,22 @@
 /* sph: the command-line driver over libsph's public API.
  *
  *   sph run [SCENE.yaml] [--out DIR] [--set KEY=VALUE ...] [--steps N]
- *           [--snapshot-every N] [--restart FILE.h5] [--quiet]
+ *           [--snapshot-every N] [--restart FILE.h5 | latest] [--overwrite] [--quiet]
+ *           [--max-wall-time T] [--checkpoint-every T] [--keep-checkpoints K]
  *   sph check SCENE.yaml [--set KEY=VALUE ...]
  *   sph info FILE.h5
  *   sph --help | --version
  *
- * Exit codes: 0 success, 1 runtime failure (blow-up, I/O), 2 bad input or usage.
- * Progress goes to stderr: a live line on a terminal, a plain line every 5 s otherwise. */
+ * Exit codes: 0 success, 1 runtime failure (blow-up, I/O), 2 bad input or usage, 3 stopped
+ * early and resumable (a signal, the stop file, the wall-time limit).
+ * Progress goes to stderr: a live line on a terminal, a plain line every 5 s otherwise.
+ *
+ * Invariants: the driver owns the process: it installs the signal handlers (they only hand
+ * the signal to sph_request_stop) and chooses the exit code; the library decides when, at
+ * the same step on every rank, and writes the snapshot. */
+#define _GNU_SOURCE /* sched_getaffinity, CPU_COUNT */
+#include <sched.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -21,20 +30,30 @@
 static const char *usage_text =
     "usage:\n"
     "  sph run [SCENE.yaml] [--out DIR] [--set KEY=VALUE ...] [--steps N]\n"
-    "          [--snapshot-every N] [--restart FILE.h5] [--quiet] [--timings]\n"
+    "          [--snapshot-every N] [--restart FILE.h5 | latest] [--overwrite] [--quiet]\n"
+    "          [--timings] [--max-wall-time T] [--checkpoint-every T] [--keep-checkpoints K]\n"
     "      Run a scene (the built-in 3D dam break without SCENE). Writes DIR/<name>.xdmf,\n"
     "      DIR/<name>_<step>.h5, DIR/<name>_energy.csv and DIR/<name>_used.yaml.\n"
     "      --set overrides any scene key by its dotted path (integrator.dt=0.002).\n"
     "      --steps N runs N steps from the start (or from the restart snapshot's step).\n"
     "      --snapshot-every N writes a snapshot every N steps instead of output.interval.\n"
-    "      --restart continues from a snapshot (with its own scene unless SCENE is given).\n"
+    "      --restart continues from a snapshot (with its own scene unless SCENE is given);\n"
+    "        --restart latest from the newest one in DIR that passes the restart check.\n"
+    "      --overwrite: a fresh run into a DIR holding a run of the same scene replaces it\n"
+    "        (without it the run exits 2 naming the files).\n"
+    "      --max-wall-time T (seconds or HH:MM:SS) stops before T with a snapshot (exit 3).\n"
+    "      --checkpoint-every T writes a checkpoint every T wall-clock seconds, keeping the\n"
+    "        newest K (--keep-checkpoints K, default 2); scheduled snapshots always stay.\n"
+    "      SIGTERM, SIGINT, SIGUSR1 or a file DIR/stop: finish the step, write a snapshot,\n"
+    "        exit 3; a second SIGTERM or SIGINT ends the process at once.\n"
     "      --timings prints the seconds spent per stage (rank 0's) when the run ends.\n"
     "  sph check SCENE.yaml [--set KEY=VALUE ...]\n"
     "      Validate a scene and print every resolved key and where its value came from.\n"
     "  sph info FILE.h5\n"
     "      Print a snapshot's header.\n"
     "  sph --help | --version\n"
-    "exit codes: 0 ok, 1 runtime failure, 2 bad input or usage\n";
+    "exit codes: 0 ok, 1 runtime failure, 2 bad input or usage, 3 stopped early (resumable:\n"
+    "  continue with sph run --restart latest --out DIR)\n";
 
 static double now_s(void)
 {
@@ -69,17 +88,47 @@ static int parse_long(const char *s, long *out)
     return 1;
 }
 
+/* Seconds, or [[HH:]MM:]SS (Slurm's --time style); fractions allowed in the seconds. */
+static int parse_duration(const char *s, double *out)
+{
+    double parts[3];
+    int n = 0;
+    const char *p = s;
+    while (n < 3) {
+        char *end;
+        if (!*p || *p == '-' || *p == '+')
+            return 0;
+        parts[n++] = strtod(p, &end);
+        if (end == p || parts[n - 1] < 0)
+            return 0;
+        if (*end == '\0')
+            break;
+        if (*end != ':')
+            return 0;
+        p = end + 1;
+    }
+    if (*p && strchr(p, ':'))
+        return 0;
+    double t = 0;
+    for (int i = 0; i < n; i++)
+        t = 60.0 * t + parts[i];
+    *out = t;
+    return 1;
+}
+
 typedef struct cli {
     const char *scene, *out, *restart;
     const char *sets[MAX_SETS];
     int nsets;
-    long steps, snap_every;
-    int quiet, timings;
+    long steps, snap_every, keep_ckpt;
+    double max_wall, ckpt_every; /* < 0: not given */
+    int quiet, timings, overwrite, latest;
 } cli;
 
 static int parse_cli(int argc, char **argv, int first, cli *c, int allow_run_opts)
 {
     memset(c, 0, sizeof *c);
+    c->max_wall = c->ckpt_every = -1;
     for (int i = first; i < argc; i++) {
         const char *a = argv[i];
         int has_next = i + 1 < argc;
@@ -108,6 +157,21 @@ static int parse_cli(int argc, char **argv, int first, cli *c, int allow_run_opt
                 return usage_error("--snapshot-every needs a positive integer",
                                    has_next ? argv[i + 1] : NULL);
             i++;
+        } else if (allow_run_opts && (strcmp(a, "--max-wall-time") == 0 ||
+                                      strcmp(a, "--checkpoint-every") == 0)) {
+            double *v = a[2] == 'm' ? &c->max_wall : &c->ckpt_every;
+            if (!has_next || !parse_duration(argv[i + 1], v))
+                return usage_error(a[2] == 'm' ? "--max-wall-time needs seconds or HH:MM:SS"
+                                               : "--checkpoint-every needs seconds or HH:MM:SS",
+                                   has_next ? argv[i + 1] : NULL);
+            i++;
+        } else if (allow_run_opts && strcmp(a, "--keep-checkpoints") == 0) {
+            if (!has_next || !parse_long(argv[i + 1], &c->keep_ckpt) || c->keep_ckpt == 0)
+                return usage_error("--keep-checkpoints needs a positive integer",
+                                   has_next ? argv[i + 1] : NULL);
+            i++;
+        } else if (allow_run_opts && strcmp(a, "--overwrite") == 0) {
+            c->overwrite = 1;
         } else if (allow_run_opts && strcmp(a, "--quiet") == 0) {
             c->quiet = 1;
         } else if (allow_run_opts && strcmp(a, "--timings") == 0) {
@@ -120,6 +184,9 @@ static int parse_cli(int argc, char **argv, int first, cli *c, int allow_run_opt
             return usage_error("more than one scene file given", a);
         }
     }
+    c->latest = c->restart && strcmp(c->restart, "latest") == 0;
+    if (c->latest && c->overwrite)
+        return usage_error("--overwrite would remove the run --restart latest continues", NULL);
     return 0;
 }
 
@@ -143,6 +210,123 @@ static sph_status load_scene(sph_sim *sim, const cli *c)
         key[kl] = '\0';
         st = sph_sim_set(sim, key, eq + 1);
     }
+    /* The batch options are scene keys (one table, stored in snapshots, so a resubmitted
+     * restart keeps them); the option wins over the scene's value. */
+    char v[64];
+    if (st == SPH_OK && c->max_wall >= 0) {
+        snprintf(v, sizeof v, "%.17g", c->max_wall);
+        st = sph_sim_set(sim, "run.max_wall_time", v);
+    }
+    if (st == SPH_OK && c->ckpt_every >= 0) {
+        snprintf(v, sizeof v, "%.17g", c->ckpt_every);
+        st = sph_sim_set(sim, "output.checkpoint_interval", v);
+    }
+    if (st == SPH_OK && c->keep_ckpt > 0) {
+        snprintf(v, sizeof v, "%ld", c->keep_ckpt);
+        st = sph_sim_set(sim, "output.keep_checkpoints", v);
+    }
+    return st;
+}
+
+/* Stop signals received so far. */
+static volatile sig_atomic_t stop_signals;
+
+/* Async-signal-safe: a store, and for a second SIGINT or SIGTERM the default action (what
+ * is on disk is whole: every file is written under a temporary name and renamed). A
+ * repeated SIGUSR1 (a batch system's warning) is only the same request again. */
+static void on_stop_signal(int sig)
+{
+    if (stop_signals > 0 && sig != SIGUSR1) {
+        signal(sig, SIG_DFL);
+        raise(sig);
+        return;
+    }
+    stop_signals = stop_signals + 1;
+    sph_request_stop(sig);
+}
+
+/* After MPI started (its runtime may install handlers of its own; ours come last). */
+static void install_stop_handlers(void)
+{
+    static const int sigs[] = {SIGTERM, SIGINT, SIGUSR1};
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_stop_signal;
+    sa.sa_flags = SA_RESTART;
+    sigemptyset(&sa.sa_mask);
+    for (int i = 0; i < 3; i++)
+        sigaddset(&sa.sa_mask, sigs[i]); /* one handler at a time */
+    for (int i = 0; i < 3; i++)
+        sigaction(sigs[i], &sa, NULL);
+}
+
+/* Threads crowded onto fewer CPUs than they are: Open MPI binds a rank to one core unless
+ * told otherwise, and the run then takes T times as long without a word. */
+static void warn_affinity(void)
+{
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    const int threads = sph_max_threads();
+    if (sched_getaffinity(0, sizeof set, &set) != 0 || CPU_COUNT(&set) >= threads)
+        return;
+    fprintf(stderr, "sph: warning: %d OpenMP threads but this process may run on %d CPU%s only "
+            "(its affinity mask); under mpiexec give --bind-to none, or reserve cores with "
+            "--map-by ppr:1:node:pe=%d\n",
+            threads, CPU_COUNT(&set), CPU_COUNT(&set) == 1 ? "" : "s", threads);
+}
+
+static const char *signal_name(int sig)
+{
+    return sig == SIGTERM ? "SIGTERM" : sig == SIGINT ? "SIGINT" : sig == SIGUSR1 ? "SIGUSR1"
+                                                                                 : NULL;
+}
+
+/* The one line of a stopped run: why, where, and the command that continues it. */
+static void print_stop(sph_sim *sim, const cli *c)
+{
+    char why[1200];
+    const char *dir = c->out && *c->out ? c->out : ".";
+    switch (sph_sim_stop_reason(sim)) {
+    case SPH_STOP_SIGNAL: {
+        const char *n = signal_name(sph_sim_stop_signal(sim));
+        if (n)
+            snprintf(why, sizeof why, "on %s", n);
+        else
+            snprintf(why, sizeof why, "on signal %d", sph_sim_stop_signal(sim));
+        break;
+    }
+    case SPH_STOP_FILE:
+        snprintf(why, sizeof why, "on the stop file %s/stop (removed)", dir);
+        break;
+    case SPH_STOP_WALL_TIME:
+        snprintf(why, sizeof why, "before the wall-time limit");
+        break;
+    default:
+        snprintf(why, sizeof why, "on request");
+    }
+    char launcher[64] = "";
+    if (sph_sim_ranks(sim) > 1)
+        snprintf(launcher, sizeof launcher, "mpiexec -n %d ", sph_sim_ranks(sim));
+    fprintf(stderr, "sph: stopped at step %ld (t = %.6g s) %s; snapshot %s; continue with: "
+            "%ssph run --restart latest%s%s\n",
+            sph_sim_step_index(sim), sph_sim_time(sim), why, sph_sim_last_snapshot(sim),
+            launcher, c->out ? " --out " : "", c->out ? c->out : "");
+    fflush(stderr);
+}
+
+/* --restart latest: the newest snapshot that passes the restart check, into buf. */
+static sph_status find_latest(sph_sim *sim, cli *c, char *buf, size_t cap)
+{
+    char skipped[4096];
+    sph_status st = sph_sim_find_latest_snapshot(sim, c->out ? c->out : "", buf, cap, skipped,
+                                                 sizeof skipped);
+    if (sph_sim_is_root(sim) && skipped[0]) {
+        /* one warning line per skipped file, as the library wrote them */
+        for (char *line = strtok(skipped, "\n"); line; line = strtok(NULL, "\n"))
+            fprintf(stderr, "sph: warning: %s\n", line);
+    }
+    if (st == SPH_OK)
+        c->restart = buf;
     return st;
 }
 
@@ -179,7 +363,15 @@ static int cmd_run(int argc, char **argv)
         fprintf(stderr, "sph: out of memory\n");
         return 1;
     }
-    sph_status st = load_scene(sim, &c);
+    install_stop_handlers();
+    char latest[2048];
+    sph_status st = SPH_OK;
+    /* Without a scene file the snapshot names the scene; with one, its name picks the files. */
+    if (c.latest && !c.scene && (st = find_latest(sim, &c, latest, sizeof latest)) != SPH_OK)
+        return fail(sim, st);
+    st = load_scene(sim, &c);
+    if (st == SPH_OK && c.latest && c.scene)
+        st = find_latest(sim, &c, latest, sizeof latest);
     if (st != SPH_OK)
         return fail(sim, st);
     const char *yaml;
@@ -191,9 +383,12 @@ static int cmd_run(int argc, char **argv)
     opt.steps = c.steps;
     opt.snapshot_every = c.snap_every;
     opt.write_outputs = 1;
+    opt.overwrite = c.overwrite;
     if ((st = sph_sim_init(sim, &opt, c.restart)) != SPH_OK)
         return fail(sim, st);
     is_root = sph_sim_is_root(sim);
+    if (is_root)
+        warn_affinity();
     if (!is_root)
         c.quiet = 1;
     int tty = isatty(2);
@@ -213,6 +408,12 @@ static int cmd_run(int argc, char **argv)
         return fail(sim, st);
     if (!c.quiet)
         progress(sim, &c, t0, step0, tty, 1);
+    if (sph_sim_stop_reason(sim) != SPH_STOP_NONE) {
+        if (is_root)
+            print_stop(sim, &c);
+        sph_sim_destroy(sim);
+        return 3;
+    }
     if (is_root && c.timings) {
         double sec[16];
         const char *names[16];

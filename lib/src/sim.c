@@ -8,15 +8,26 @@
  *   -> walls -> checks -> observe -> log line -> snapshot when due.
  * - Every rank calls every step and every collective in the same order and returns the same
  *   status.
- * - The library never exits: every failure is a status and a message in sim->err. */
+ * - The library never exits: every failure is a status and a message in sim->err.
+ * - A stop (sph_request_stop, the stop file, the wall-time limit) is agreed by every rank at
+ *   the end of a step, in the one reduction that also agrees on checkpoints; that step then
+ *   writes a snapshot and the run is done, so all ranks stop at the same step. */
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "base/comm.h"
+#include "base/strbuf.h"
 #include "integrators/integrator.h"
 #include "io/checkpoint.h"
+#include "io/files.h"
+#include "io/rundir.h"
 #include "model.h"
 #include "particles/build.h"
 #include "schemes/scheme.h"
@@ -33,10 +44,12 @@ static sph_status finalize_scene(sph_sim *sim) { return model_finalize_scene(&si
 
 sph_status sph_sim_create(sph_sim **out)
 {
+    const double created = now_seconds(); /* before MPI starts: the job's clock runs already */
     sph_sim *s = calloc(1, sizeof *s);
     *out = s;
     if (!s)
         return SPH_ERR_RUNTIME;
+    s->ctl.created = created;
     fields_init(&s->reg);
     comm_init();
     s->dc.nranks = 1; /* until sph_sim_init sets up the decomposition */
@@ -226,21 +239,101 @@ sph_status sph_sim_init(sph_sim *sim, const sph_run_options *options, const char
     if ((st = start_outputs(sim, restart_file != NULL)) != SPH_OK)
         return st;
     memset(sim->timer, 0, sizeof sim->timer); /* stage timers count the steps, not the set-up */
+    sim->ctl.init_seconds = now_seconds() - sim->ctl.created;
     return SPH_OK;
 }
 
 /* ---------------------------------------------------------------- the step */
 
-int sph_sim_done(const sph_sim *sim)
+/* The run length (options.steps, run.max_steps, run.end_time) is reached. */
+static int length_reached(const sph_sim *sim)
 {
-    if (!sim->initialised)
-        return 1;
     if (sim->out.opt.steps > 0)
         return sim->clock.step - sim->clock.first_step >= sim->out.opt.steps;
     if (sim->sc.max_steps > 0 && sim->clock.step >= sim->sc.max_steps)
         return 1;
     /* Half a step of tolerance so round-off in the accumulated time cannot add a step. */
     return sim->clock.time >= sim->sc.t_end - 0.5 * sim->clock.dt;
+}
+
+int sph_sim_done(const sph_sim *sim)
+{
+    return !sim->initialised || sim->ctl.stop_reason != SPH_STOP_NONE || length_reached(sim);
+}
+
+/* Process-wide by nature, like the signals that set it: 0 none, else the signal + 1 (1 for
+ * a request without a signal). A sig_atomic_t store is all a signal handler may do. */
+static volatile sig_atomic_t stop_request;
+
+void sph_request_stop(int signo) { stop_request = signo > 0 ? signo + 1 : 1; }
+
+/* The step's verdicts, one int64 each, agreed by their maximum over ranks. */
+enum { CTL_REQUEST, CTL_STOP_FILE, CTL_WALL_TIME, CTL_CHECKPOINT, CTL_COUNT };
+
+static int stop_file_path(const sph_sim *sim, char *path, size_t cap)
+{
+    return sim->out.opt.write_outputs && io_join_path(path, cap, sim->out.out_dir, "stop");
+}
+
+/* This rank's view: its stop request; on rank 0 also the stop file and its clock (the wall
+ * time left, the checkpoint interval), so the others contribute zeros there. */
+static void control_local(const sph_sim *sim, int64_t v[CTL_COUNT])
+{
+    memset(v, 0, CTL_COUNT * sizeof *v);
+    v[CTL_REQUEST] = stop_request;
+    if (sim->dc.rank != 0)
+        return;
+    char path[IO_PATH_MAX];
+    v[CTL_STOP_FILE] = stop_file_path(sim, path, sizeof path) && access(path, F_OK) == 0;
+    const double now = now_seconds();
+    if (sim->sc.max_wall_time > 0) {
+        /* Stop while the slowest step seen, twice, and the snapshot, with half again for
+         * noise, still fit before the limit. Before any write, init stands in for it. */
+        const double write = sim->out.write_seconds > 0 ? sim->out.write_seconds
+                                                        : sim->ctl.init_seconds;
+        v[CTL_WALL_TIME] = now - sim->ctl.created + 2.0 * sim->ctl.max_step + 1.5 * write >
+                           sim->sc.max_wall_time;
+    }
+    if (sim->sc.checkpoint_interval > 0 && sim->out.opt.write_outputs) {
+        const double since = sim->out.written_at > 0 ? sim->out.written_at
+                                                     : sim->ctl.created + sim->ctl.init_seconds;
+        v[CTL_CHECKPOINT] = now - since >= sim->sc.checkpoint_interval;
+    }
+}
+
+/* After a step: agree on stopping and on a checkpoint, then write what is due: the stop's
+ * snapshot (a scheduled one: never pruned), the scheduled one, or a checkpoint. A stop at
+ * the run's last step is no stop: the run simply completes. */
+static sph_status control_step(sph_sim *sim, int scheduled)
+{
+    int64_t v[CTL_COUNT];
+    control_local(sim, v);
+    comm_max_l_array(v, CTL_COUNT);
+    const int end = length_reached(sim);
+    int reason = SPH_STOP_NONE;
+    if (!end && v[CTL_REQUEST])
+        reason = v[CTL_REQUEST] > 1 ? SPH_STOP_SIGNAL : SPH_STOP_REQUEST;
+    else if (!end && v[CTL_STOP_FILE])
+        reason = SPH_STOP_FILE;
+    else if (!end && v[CTL_WALL_TIME])
+        reason = SPH_STOP_WALL_TIME;
+    if (reason != SPH_STOP_NONE) {
+        stop_request = 0; /* acted on: a later handle in this process starts afresh */
+        sim->ctl.stop_reason = reason;
+        sim->ctl.stop_signal = reason == SPH_STOP_SIGNAL ? (int)v[CTL_REQUEST] - 1 : 0;
+        sph_status st = sim->out.opt.write_outputs ? checkpoint_write(sim) : SPH_OK;
+        char path[IO_PATH_MAX];
+        /* The file is consumed, so the run that continues this one is not stopped by it. */
+        if (st == SPH_OK && reason == SPH_STOP_FILE && sim->dc.rank == 0 &&
+            stop_file_path(sim, path, sizeof path))
+            remove(path);
+        return st;
+    }
+    if (scheduled)
+        return checkpoint_write(sim);
+    if (v[CTL_CHECKPOINT] && !end) /* the end writes its own snapshot */
+        return checkpoint_write_as(sim, 1);
+    return SPH_OK;
 }
 
 /* A failed check: write the last state for inspection, keeping the check's message (a
@@ -288,12 +381,14 @@ sph_status sph_sim_step(sph_sim *sim)
     if ((st = comm_agree(energy_check_total(sim), &sim->err)) != SPH_OK)
         return fail_with_snapshot(sim, st);
     sim->wall_step = now_seconds() - t0;
+    if (sim->wall_step > sim->ctl.max_step)
+        sim->ctl.max_step = sim->wall_step;
     st = comm_agree(checkpoint_log_line(sim), &sim->err);
     double td = now_seconds();
     sim->timer[SIM_T_OBSERVE] += td - tc;
     if (st != SPH_OK)
         return st;
-    if (checkpoint_due(sim) && (st = checkpoint_write(sim)) != SPH_OK)
+    if ((st = control_step(sim, checkpoint_due(sim))) != SPH_OK)
         return st;
     sim->timer[SIM_T_OUTPUT] += now_seconds() - td;
     return SPH_OK;
@@ -328,7 +423,43 @@ sph_status sph_sim_load_scene_from_snapshot(sph_sim *sim, const char *path)
     return st;
 }
 
+sph_status sph_sim_find_latest_snapshot(sph_sim *sim, const char *dir, char *path, size_t cap,
+                                        char *skipped, size_t skipped_cap)
+{
+    /* Rank 0 lists and checks; every rank gets its verdict and its path. */
+    char found[IO_PATH_MAX] = "";
+    strbuf warn = STRBUF_INIT;
+    sph_status st = SPH_OK;
+    if (sim->dc.rank == 0)
+        st = io_rundir_latest(dir, sim->scene_loaded ? sim->sc.name : NULL, found, sizeof found,
+                              &warn, &sim->err);
+    char *text = sb_take(&warn);
+    if (skipped && skipped_cap)
+        snprintf(skipped, skipped_cap, "%s", text ? text : "");
+    free(text);
+    if ((st = comm_agree(st, &sim->err)) != SPH_OK)
+        return st;
+    comm_bcast_bytes(found, sizeof found, 0);
+    if (strlen(found) >= cap)
+        return err_set(&sim->err, SPH_ERR_INPUT, "--restart latest: path too long: %s", found);
+    snprintf(path, cap, "%s", found);
+    return SPH_OK;
+}
+
 /* ---------------------------------------------------------------- accessors */
+
+sph_stop_reason sph_sim_stop_reason(const sph_sim *sim) { return (sph_stop_reason)sim->ctl.stop_reason; }
+int sph_sim_stop_signal(const sph_sim *sim) { return sim->ctl.stop_signal; }
+const char *sph_sim_last_snapshot(const sph_sim *sim) { return sim->out.last_file; }
+
+int sph_max_threads(void)
+{
+#ifdef _OPENMP
+    return omp_get_max_threads();
+#else
+    return 1;
+#endif
+}
 
 int sph_sim_stage_times(const sph_sim *sim, double *seconds, const char **names, int max)
 {

@@ -11,6 +11,7 @@
  *   clock              integrators/, sim  time, dt, step
  *   stats, energy      step/energy        the step's energy book-keeping and checks
  *   out                io/checkpoint      run options, output paths, series, energy log
+ *   ctl                sim.c              the stop and checkpoint decisions of the step loop
  *
  * Invariants:
  * - Per-particle data lives only in `reg`; the f.* members are registry indices, -1 when
@@ -112,7 +113,20 @@ typedef struct sim_outputs {
     double next_output_time;
     char *resolved; /* resolved scene with provenance comments (_used.yaml) */
     char *plain;    /* the same without comments (stored in snapshots) */
+    double write_seconds; /* wall-clock seconds of the last snapshot write (0: none yet) */
+    double written_at;    /* now_seconds() when it ended (0: none yet) */
+    char last_file[1300]; /* rank 0: the last snapshot, joined to out_dir */
 } sim_outputs;
+
+/* The step loop's stop and checkpoint decisions (sim.c). Wall-clock figures are rank 0's:
+ * its clock decides, and one reduction per step gives every rank the same verdict. */
+typedef struct sim_control {
+    double created;     /* now_seconds() at sph_sim_create: the run's wall-clock origin */
+    double init_seconds; /* create to the end of init: the write estimate before any write */
+    double max_step;    /* longest step so far, s */
+    int stop_reason;    /* sph_stop_reason once agreed, else SPH_STOP_NONE */
+    int stop_signal;    /* the signal of SPH_STOP_SIGNAL */
+} sim_control;
 
 struct sph_sim {
     sph_error err;
@@ -138,6 +152,7 @@ struct sph_sim {
     sim_energy_ref eref;
     sph_energy energy;
     sim_outputs out;
+    sim_control ctl;
 
     double wall_start; /* seconds */
     double wall_step;  /* seconds of the last step */

@@ -27,7 +27,7 @@ int main(int argc, char **argv)
         return 2;
     }
     sph_sim *sim = NULL;
-    sph_run_options opt = {NULL, 0, 0, 0};
+    sph_run_options opt = {NULL, 0, 0, 0, 0};
     if (sph_sim_create(&sim) != SPH_OK || sph_sim_load_scene_file(sim, argv[1]) != SPH_OK ||
         sph_sim_init(sim, &opt, NULL) != SPH_OK) {
         fprintf(stderr, "field_count: %s\n", sim ? sph_sim_error(sim) : "no memory");

@@ -3,7 +3,11 @@
  *
  * Invariants: every call returns an sph_status; on failure the handle keeps a message that
  * names the cause (file:line and key for scene errors, the HDF5 call for I/O errors, the
- * particle and step for a blow-up). The library never exits the process. */
+ * particle and step for a blow-up). The library never exits the process.
+ *
+ * Exit codes of a driver (the sph program's): 0 the run completed; 1 SPH_ERR_RUNTIME; 2
+ * SPH_ERR_INPUT; 3 stopped early and resumable (sph_sim_stop_reason != SPH_STOP_NONE: a
+ * snapshot of the last step was written, continue from it with a restart). */
 #ifndef SPH_SPH_H
 #define SPH_SPH_H
 
@@ -33,6 +37,11 @@ typedef struct sph_run_options {
     long steps;           /* > 0: run this many steps from the start (or restart) step */
     long snapshot_every;  /* > 0: snapshot every N steps instead of the scene's interval */
     int write_outputs;    /* 0: no files at all (tests, benchmarks) */
+    int overwrite;        /* a fresh run into a directory that already holds a run of this
+                             scene (its xdmf, a snapshot or its energy log): 0 = refuse with
+                             SPH_ERR_INPUT naming the files, 1 = remove that series first
+                             (snapshots, checkpoints, xdmf, energy log, used.yaml). A restart
+                             continues in place either way. */
 } sph_run_options;
 
 const char *sph_version(void);
@@ -72,6 +81,41 @@ int sph_sim_done(const sph_sim *sim);
 sph_status sph_sim_write_snapshot(sph_sim *sim);
 /* Flush and close outputs; writes a final snapshot if the last step has none. */
 sph_status sph_sim_finish(sph_sim *sim);
+
+/* Stopping early without losing work. A driver's signal handler (SIGTERM, SIGINT, SIGUSR1)
+ * calls sph_request_stop(signo): it only stores into a volatile sig_atomic_t, so it is
+ * async-signal-safe; signo 0 is a request without a signal (a host program's). At the end of
+ * every step the ranks agree, in one reduction, whether any of them was asked to stop,
+ * whether rank 0 sees the file "stop" in the output directory, and whether rank 0's clock
+ * leaves room for another step before run.max_wall_time (the margin is twice the longest
+ * step plus 1.5 times the last snapshot write). If so, unless that step ends the run anyway,
+ * every rank writes a snapshot of that step (a scheduled one, never pruned), the stop file
+ * is removed, sph_sim_done becomes 1 and sph_sim_stop_reason says why; sph_sim_finish then
+ * closes the outputs as usual. The request is process-wide and cleared once acted on. The
+ * same reduction agrees on checkpoints (output.checkpoint_interval). */
+typedef enum sph_stop_reason {
+    SPH_STOP_NONE = 0,
+    SPH_STOP_SIGNAL = 1,   /* sph_request_stop(signo > 0): sph_sim_stop_signal gives signo */
+    SPH_STOP_REQUEST = 2,  /* sph_request_stop(0) */
+    SPH_STOP_FILE = 3,     /* the file <out_dir>/stop appeared (rank 0 looks) */
+    SPH_STOP_WALL_TIME = 4 /* run.max_wall_time would be passed before the next step ends */
+} sph_stop_reason;
+
+void sph_request_stop(int signo);
+sph_stop_reason sph_sim_stop_reason(const sph_sim *sim);
+int sph_sim_stop_signal(const sph_sim *sim);
+/* The last snapshot written, joined to the output directory (rank 0; "" before any). */
+const char *sph_sim_last_snapshot(const sph_sim *sim);
+
+/* `--restart latest`: the newest snapshot in dir (by step) that passes the restart check,
+ * into path. The scene's name when one is loaded, else any (dir must then hold one scene's
+ * snapshots). Each newer file that fails the check adds a line "skipping FILE: why" to
+ * skipped (rank 0's; may be NULL). SPH_ERR_INPUT when none passes. Collective. */
+sph_status sph_sim_find_latest_snapshot(sph_sim *sim, const char *dir, char *path, size_t cap,
+                                        char *skipped, size_t skipped_cap);
+
+/* OpenMP threads a parallel loop of this process uses (1 without OpenMP). */
+int sph_max_threads(void);
 
 /* Observation. */
 typedef struct sph_energy {

@@ -103,6 +103,12 @@ void comm_sum_l_array(int64_t *x, int count)
         MPI_Allreduce(MPI_IN_PLACE, x, count, MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);
 }
 
+void comm_max_l_array(int64_t *x, int count)
+{
+    if (comm_active() && count > 0)
+        MPI_Allreduce(MPI_IN_PLACE, x, count, MPI_INT64_T, MPI_MAX, MPI_COMM_WORLD);
+}
+
 void comm_allgather_l(const int64_t *in, int count, int64_t *out)
 {
     if (comm_active())
@@ -250,6 +256,7 @@ double comm_max_d(double x) { return x; }
 double comm_min_d(double x) { return x; }
 int64_t comm_sum_l(int64_t x) { return x; }
 void comm_sum_l_array(int64_t *x, int count) {}
+void comm_max_l_array(int64_t *x, int count) {}
 void comm_allgather_l(const int64_t *in, int count, int64_t *out)
 {
     memcpy(out, in, (size_t)count * sizeof *in);

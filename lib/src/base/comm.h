@@ -38,6 +38,9 @@ double comm_min_d(double x);
 int64_t comm_sum_l(int64_t x);
 /* In-place element-wise sum of an int64 array over ranks. */
 void comm_sum_l_array(int64_t *x, int count);
+/* In-place element-wise maximum of an int64 array over ranks: the step loop's one
+ * reduction that agrees on its stop and checkpoint decisions. */
+void comm_max_l_array(int64_t *x, int count);
 /* out[r * count + k] = rank r's in[k]. */
 void comm_allgather_l(const int64_t *in, int count, int64_t *out);
 /* Sum of x over lower ranks (0 on rank 0). */

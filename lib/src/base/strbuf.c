@@ -26,6 +26,7 @@ static void sb_reserve(strbuf *b, size_t extra)
         return;
     }
     b->p = p;
+    b->p[b->len] = '\0'; /* the invariant holds for a buffer nothing was appended to yet */
     b->cap = cap;
 }
 

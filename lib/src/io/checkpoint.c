@@ -7,6 +7,7 @@
 
 #include "base/comm.h"
 #include "io/files.h"
+#include "io/rundir.h"
 #include "integrators/integrator.h"
 #include "scene/scene.h"
 #include "step/rates.h"
@@ -39,7 +40,7 @@ static char *plain_scene_text(const char *dump)
     return out;
 }
 
-static void fill_meta(sph_sim *sim, io_meta *m)
+static void fill_meta(sph_sim *sim, io_meta *m, int is_checkpoint)
 {
     memset(m, 0, sizeof *m);
     m->time = sim->clock.time;
@@ -70,12 +71,50 @@ static void fill_meta(sph_sim *sim, io_meta *m)
     io_meta_put_d(m, "mass_density", &sim->sc.mass_density, 1);
     if (sim->integ->save) /* the integrator's own restart state */
         sim->integ->save(sim, m);
+    /* Only checkpoints carry the mark (a scheduled snapshot's attributes are unchanged), so
+     * a restarted run's scan knows which files it may prune. */
+    if (is_checkpoint) {
+        const int64_t one = 1;
+        io_meta_put_l(m, "checkpoint", &one, 1);
+    }
 }
 
-sph_status checkpoint_write(sph_sim *sim)
+static sph_status snapshot_now(sph_sim *sim, int is_checkpoint);
+
+/* Rank 0: the snapshot just written enters the series (and the xdmf); a checkpoint is
+ * marked so, and the checkpoints beyond the newest output.keep_checkpoints leave it. */
+static sph_status series_record(sph_sim *sim, const char *file, size_t n, int is_checkpoint)
+{
+    io_series *s = &sim->out.series;
+    sph_status st = io_series_add(s, sim->out.out_dir, sim->sc.name, sim->clock.time,
+                                  sim->clock.step, n, file, &sim->err);
+    if (st != SPH_OK)
+        return st;
+    s->e[s->count - 1].checkpoint = is_checkpoint;
+    snprintf(sim->out.last_file, sizeof sim->out.last_file, "%s%s%s", sim->out.out_dir,
+             *sim->out.out_dir ? "/" : "", file);
+    return is_checkpoint ? io_series_prune(s, sim->out.out_dir, sim->sc.name,
+                                           sim->sc.keep_checkpoints, &sim->err)
+                         : SPH_OK;
+}
+
+sph_status checkpoint_write(sph_sim *sim) { return checkpoint_write_as(sim, 0); }
+
+sph_status checkpoint_write_as(sph_sim *sim, int is_checkpoint)
 {
     if (!sim->out.opt.write_outputs)
         return SPH_OK;
+    const double t0 = now_seconds();
+    sph_status st = snapshot_now(sim, is_checkpoint);
+    const double t1 = now_seconds();
+    /* What the wall-time margin and the checkpoint clock of the step loop measure. */
+    sim->out.write_seconds = t1 - t0;
+    sim->out.written_at = t1;
+    return st;
+}
+
+static sph_status snapshot_now(sph_sim *sim, int is_checkpoint)
+{
     /* Density and pressure at the snapshot's own positions (the step computed them at its
      * start). The sort is canonical, so this does not change the run. */
     sph_status st = rates_density_only(sim);
@@ -94,7 +133,7 @@ sph_status checkpoint_write(sph_sim *sim)
             st = err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory (snapshot)");
         st = comm_agree(st, &sim->err);
         if (st == SPH_OK) {
-            fill_meta(sim, m);
+            fill_meta(sim, m, is_checkpoint);
             /* Attributes must be written with the same values by every rank: take rank 0's
              * numbers (the scene strings are every rank's own copies of the same text). */
             const char *scene_name = m->scene_name, *scene_text = m->scene_text;
@@ -105,8 +144,7 @@ sph_status checkpoint_write(sph_sim *sim)
                                             total, file, &sim->err);
         }
         if (st == SPH_OK && sim->dc.rank == 0)
-            st = io_series_add(&sim->out.series, sim->out.out_dir, sim->sc.name, sim->clock.time, sim->clock.step,
-                               (size_t)total, file, &sim->err);
+            st = series_record(sim, file, (size_t)total, is_checkpoint);
         free(m);
         st = comm_agree(st, &sim->err);
         if (st == SPH_OK)
@@ -127,12 +165,11 @@ sph_status checkpoint_write(sph_sim *sim)
         if (!m)
             st = err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory (snapshot)");
         else {
-            fill_meta(sim, m);
+            fill_meta(sim, m, is_checkpoint);
             st = io_write_snapshot(sim->out.out_dir, sim->sc.name, reg, m, file, &sim->err);
         }
         if (st == SPH_OK)
-            st = io_series_add(&sim->out.series, sim->out.out_dir, sim->sc.name, sim->clock.time, sim->clock.step,
-                               reg->n, file, &sim->err);
+            st = series_record(sim, file, reg->n, is_checkpoint);
     }
     free(m);
     if (gathered_used)
@@ -192,7 +229,13 @@ sph_status checkpoint_open_outputs(sph_sim *sim, int append)
              *sim->out.out_dir ? "/" : "", sim->sc.name);
     if (!sim->out.opt.write_outputs || sim->dc.rank != 0)
         return SPH_OK;
-    sph_status st = io_make_dirs(sim->out.out_dir, &sim->err);
+    /* A fresh run never mixes its files with an earlier run's series of the same name. */
+    sph_status st = append ? SPH_OK
+                           : io_rundir_claim(sim->out.out_dir, sim->sc.name,
+                                             sim->out.opt.overwrite, &sim->err);
+    if (st != SPH_OK)
+        return st;
+    st = io_make_dirs(sim->out.out_dir, &sim->err);
     if (st != SPH_OK)
         return st;
     snprintf(sim->out.xdmf_path, sizeof sim->out.xdmf_path, "%s%s%s.xdmf", sim->out.out_dir,

@@ -20,12 +20,18 @@
 extern "C" {
 #endif
 
-/* Output directory, the energy log (appending on a restart), <name>_used.yaml. */
+/* Output directory, the energy log (appending on a restart), <name>_used.yaml. A fresh run
+ * (append = 0) first claims the directory (io_rundir_claim: refuse, or with
+ * options.overwrite remove, an earlier series of the same name). */
 sph_status checkpoint_open_outputs(sph_sim *sim, int append);
 /* The XDMF attributes: every OUTPUT or RESTART field but the position. */
 void checkpoint_series_fields(sph_sim *sim);
 /* Density and pressure at the current positions, then the snapshot and its series entry. */
 sph_status checkpoint_write(sph_sim *sim);
+/* The same; is_checkpoint = 1 marks it a checkpoint (root attribute checkpoint = 1), and
+ * only the newest output.keep_checkpoints checkpoints stay (files and series entries).
+ * Either way sim->out records the file and the seconds the write took. */
+sph_status checkpoint_write_as(sph_sim *sim, int is_checkpoint);
 /* The energy log's line of this step (rank 0). */
 sph_status checkpoint_log_line(sph_sim *sim);
 /* 1 when a snapshot is due after this step (--snapshot-every, or output.interval). */

@@ -4,6 +4,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -12,6 +13,29 @@ int io_join_path(char *out, size_t cap, const char *dir, const char *file)
 {
     int k = (dir && dir[0]) ? snprintf(out, cap, "%s/%s", dir, file) : snprintf(out, cap, "%s", file);
     return k >= 0 && (size_t)k < cap;
+}
+
+long io_snapshot_step(const char *file, const char *name, size_t *stem_len)
+{
+    size_t ln;
+    if (name)
+        ln = strlen(name);
+    else {
+        const char *u = strrchr(file, '_');
+        if (!u || u == file)
+            return -1;
+        ln = (size_t)(u - file);
+    }
+    if ((name && strncmp(file, name, ln) != 0) || file[ln] != '_')
+        return -1;
+    const char *p = file + ln + 1, *q = p;
+    while (*q >= '0' && *q <= '9')
+        q++;
+    if (q - p < 6 || q - p > 18 || strcmp(q, ".h5") != 0)
+        return -1;
+    if (stem_len)
+        *stem_len = ln;
+    return strtol(p, NULL, 10);
 }
 
 int io_tmp_name(char *out, size_t cap, const char *path)

@@ -25,6 +25,11 @@ extern "C" {
 /* "<dir>/<file>" into out, or file alone when dir is NULL or ""; 0 if it does not fit. */
 int io_join_path(char *out, size_t cap, const char *dir, const char *file);
 
+/* The step of a snapshot file name "<name>_<6 to 18 digits>.h5", or -1 when file is not
+ * one. name NULL accepts any stem (everything before the last '_') and puts its length in
+ * *stem_len (may be NULL). */
+long io_snapshot_step(const char *file, const char *name, size_t *stem_len);
+
 /* "<path>.tmp" into out; 0 if it does not fit. */
 int io_tmp_name(char *out, size_t cap, const char *path);
 

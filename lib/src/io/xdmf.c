@@ -223,20 +223,6 @@ static int entry_cmp(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* <name>_<6 or more digits>.h5 -> step; -1 otherwise. */
-static long parse_snapshot_name(const char *file, const char *name)
-{
-    size_t ln = strlen(name);
-    if (strncmp(file, name, ln) != 0 || file[ln] != '_')
-        return -1;
-    const char *p = file + ln + 1, *q = p;
-    while (*q >= '0' && *q <= '9')
-        q++;
-    if (q - p < 6 || q - p > 18 || strcmp(q, ".h5") != 0)
-        return -1;
-    return strtol(p, NULL, 10);
-}
-
 sph_status io_series_scan(io_series *s, const char *dir, const char *name, long max_step,
                           sph_error *err)
 {
@@ -250,7 +236,7 @@ sph_status io_series_scan(io_series *s, const char *dir, const char *name, long 
     io_h5_quiet_begin(&q);
     struct dirent *de;
     while ((de = readdir(dp))) {
-        long step = parse_snapshot_name(de->d_name, name);
+        long step = io_snapshot_step(de->d_name, name, NULL);
         if (step < 0 || step > max_step || strlen(de->d_name) >= sizeof s->e[0].file)
             continue;
         char path[IO_PATH_MAX];
@@ -261,8 +247,11 @@ sph_status io_series_scan(io_series *s, const char *dir, const char *name, long 
             continue;
         double time = 0;
         int64_t count = -1;
+        int64_t checkpoint = 0;
         int ok = io_h5_get_num_attr(f, "time", H5T_NATIVE_DOUBLE, &time) &&
                  io_h5_get_num_attr(f, "particle_count", H5T_NATIVE_INT64, &count) && count >= 0;
+        if (ok && !io_h5_get_num_attr(f, "checkpoint", H5T_NATIVE_INT64, &checkpoint))
+            checkpoint = 0; /* a scheduled snapshot has no such attribute */
         H5Fclose(f);
         if (!ok)
             continue;
@@ -275,6 +264,7 @@ sph_status io_series_scan(io_series *s, const char *dir, const char *name, long 
         e->time = time;
         e->step = step;
         e->n = (size_t)count;
+        e->checkpoint = checkpoint == 1;
         snprintf(e->file, sizeof e->file, "%s", de->d_name);
     }
     io_h5_quiet_end(&q);
@@ -288,4 +278,35 @@ sph_status io_series_scan(io_series *s, const char *dir, const char *name, long 
             series_describe_from(s, path);
     }
     return SPH_OK;
+}
+
+sph_status io_series_prune(io_series *s, const char *dir, const char *name, int keep,
+                           sph_error *err)
+{
+    int have = 0;
+    for (int i = 0; i < s->count; i++)
+        have += s->e[i].checkpoint;
+    if (have <= keep)
+        return SPH_OK;
+    int drop = have - keep, ndrop = 0, k = 0;
+    char(*gone)[sizeof s->e[0].file] = malloc((size_t)drop * sizeof *gone);
+    if (!gone)
+        return err_set(err, SPH_ERR_RUNTIME, "out of memory pruning the checkpoints of %s", name);
+    /* The entries are sorted by step: the first checkpoints are the oldest. */
+    for (int i = 0; i < s->count; i++) {
+        if (s->e[i].checkpoint && ndrop < drop)
+            memcpy(gone[ndrop++], s->e[i].file, sizeof gone[0]);
+        else
+            s->e[k++] = s->e[i];
+    }
+    s->count = k;
+    sph_status st = series_write(s, dir, name, err);
+    for (int i = 0; st == SPH_OK && i < ndrop; i++) {
+        char path[IO_PATH_MAX];
+        if (io_join_path(path, sizeof path, dir, gone[i]) && remove(path) != 0 && errno != ENOENT)
+            st = err_set(err, SPH_ERR_RUNTIME, "cannot remove the old checkpoint %s: %s", path,
+                         strerror(errno));
+    }
+    free(gone);
+    return st;
 }

@@ -26,6 +26,7 @@ typedef struct io_series_entry {
     long step;
     size_t n;
     char file[256]; /* relative to the xdmf's directory */
+    int checkpoint; /* 1: a checkpoint (root attribute checkpoint = 1), which may be pruned */
 } io_series_entry;
 
 typedef struct io_series {
@@ -55,9 +56,15 @@ void io_series_free(io_series *s);
  * so the continued run's xdmf lists earlier snapshots too). Missing files are skipped.
  * Only names <name>_<6 or more digits>.h5 count; unreadable ones are skipped; entries are
  * sorted by step; the xdmf itself is rewritten by the next io_series_add. dim and the field
- * list are filled from the first snapshot when zero (as in io_series_add). */
+ * list are filled from the first snapshot when zero (as in io_series_add). A file with the
+ * root attribute checkpoint = 1 is marked as a checkpoint. */
 sph_status io_series_scan(io_series *s, const char *dir, const char *name, long max_step,
                           sph_error *err);
+/* Keep the newest `keep` checkpoint entries: the older ones leave the series, the xdmf is
+ * rewritten without them, and only then are their files removed, so the series never names
+ * a missing file. Entries that are not checkpoints (scheduled snapshots) are never touched. */
+sph_status io_series_prune(io_series *s, const char *dir, const char *name, int keep,
+                           sph_error *err);
 
 #ifdef __cplusplus
 }

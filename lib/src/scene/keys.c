@@ -304,6 +304,11 @@ const key_def top_keys[] = {
      .doc = "simulated time to run", AT(scene, t_end)},
     {.path = "run.max_steps", .type = KT_INT, .def = "0", GE(0),
      .doc = "stop after this many steps; 0 = no limit", AT(scene, max_steps)},
+    {.path = "run.max_wall_time", .type = KT_DOUBLE, .def = "0", GE(0), .unit = "s",
+     .doc = "wall-clock limit of one run (a batch job's): the run stops early enough to write "
+            "a snapshot before it, with a margin from the measured step and snapshot times, and "
+            "exits 3 (resume with --restart latest); 0 = none. --max-wall-time sets it",
+     AT(scene, max_wall_time)},
 
     {.path = "checks.energy_factor", .type = KT_DOUBLE, .def = "0", GE(0), .unit = "1",
      .doc = "stop when the total energy exceeds this multiple of its start (of its first "
@@ -332,6 +337,15 @@ const key_def top_keys[] = {
     {.path = "output.interval", .type = KT_DOUBLE, .def = "0.05", GE(0), .unit = "s",
      .doc = "simulated time between snapshots; 0 = only the final snapshot",
      AT(scene, output_interval)},
+    {.path = "output.checkpoint_interval", .type = KT_DOUBLE, .def = "0", GE(0), .unit = "s",
+     .doc = "wall-clock seconds between checkpoints: restartable snapshots between the "
+            "scheduled ones, marked by the attribute checkpoint = 1, of which only the newest "
+            "output.keep_checkpoints stay; 0 = none. --checkpoint-every sets it",
+     AT(scene, checkpoint_interval)},
+    {.path = "output.keep_checkpoints", .type = KT_INT, .def = "2", GE(1),
+     .doc = "checkpoints kept (the older ones and their series entries are removed; "
+            "scheduled snapshots never are). --keep-checkpoints sets it",
+     AT(scene, keep_checkpoints)},
     {.path = "output.fields", .type = KT_NAMES, .def = "[]", .names = field_names,
      .names_what = "output field", .def_doc = "[] (all the model has)",
      .doc = "per-particle fields written to snapshots; empty = all available",

@@ -138,7 +138,10 @@ typedef struct scene {
     /* run and output */
     double t_end;           /* run.end_time, s */
     long max_steps;         /* run.max_steps; 0 = no limit */
+    double max_wall_time;   /* run.max_wall_time, wall-clock s; 0 = none */
     double output_interval; /* output.interval, s; 0 = only the final snapshot */
+    double checkpoint_interval; /* output.checkpoint_interval, wall-clock s; 0 = none */
+    int keep_checkpoints;       /* output.keep_checkpoints */
     int nfields;            /* output.fields: optional names, 0 = all available */
     char fields[SCENE_MAX_FIELDS][32];
 
