@@ -22,6 +22,8 @@ set_tests_properties(install.downstream_find_package PROPERTIES TIMEOUT 300)
 include(${CMAKE_CURRENT_SOURCE_DIR}/mpi_tests.cmake)
 # Golden state hashes of every shipped scene, serial, 2 threads and 3 ranks.
 include(${CMAKE_CURRENT_SOURCE_DIR}/golden/golden_tests.cmake)
+# Batch jobs: stopping, resuming, checkpoints, the output directory (real processes).
+include(${CMAKE_CURRENT_SOURCE_DIR}/lifecycle/lifecycle_tests.cmake)
 # The public API under several ranks.
 include(${CMAKE_CURRENT_SOURCE_DIR}/api/api_tests.cmake)
 # The layout rules of lib/src: includes point down, no cycle, schemes and integrators

@@ -106,12 +106,25 @@ sph_status io_rundir_claim(const char *dir, const char *name, int overwrite, sph
     }
     sph_status st = SPH_OK;
     if (used && !overwrite) {
+        /* The other files by name, then the snapshots as a count and their range. */
         qsort(l.v, (size_t)l.count, sizeof *l.v, by_name); /* a message that reads the same */
         strbuf b = STRBUF_INIT;
-        for (int i = 0; i < l.count && i < 4; i++)
-            sb_printf(&b, "%s%s", i ? ", " : "", l.v[i]);
-        if (l.count > 4)
-            sb_printf(&b, " and %d more", l.count - 4);
+        int nsnap = 0, first = -1, last = -1;
+        for (int i = 0; i < l.count; i++) {
+            if (io_snapshot_step(l.v[i], name, NULL) < 0) {
+                sb_printf(&b, "%s%s", b.len ? ", " : "", l.v[i]);
+                continue;
+            }
+            nsnap++;
+            last = i;
+            if (first < 0)
+                first = i;
+        }
+        if (nsnap == 1)
+            sb_printf(&b, "%s%s", b.len ? ", " : "", l.v[first]);
+        else if (nsnap > 1)
+            sb_printf(&b, "%s%d snapshots %s .. %s", b.len ? ", " : "", nsnap, l.v[first],
+                      l.v[last]);
         char *names = sb_take(&b);
         st = err_set(err, SPH_ERR_INPUT,
                      "%s already holds a run of scene '%s' (%s): give --overwrite to replace "
