@@ -132,6 +132,21 @@ static int parse_cli(int argc, char **argv, int first, cli *c, int allow_run_opt
     for (int i = first; i < argc; i++) {
         const char *a = argv[i];
         int has_next = i + 1 < argc;
+        /* The options that take a positive count. */
+        long *count = !allow_run_opts                          ? NULL
+                      : strcmp(a, "--steps") == 0            ? &c->steps
+                      : strcmp(a, "--snapshot-every") == 0   ? &c->snap_every
+                      : strcmp(a, "--keep-checkpoints") == 0 ? &c->keep_ckpt
+                                                             : NULL;
+        if (count) {
+            if (!has_next || !parse_long(argv[i + 1], count) || *count == 0) {
+                char msg[64];
+                snprintf(msg, sizeof msg, "%s needs a positive integer", a);
+                return usage_error(msg, has_next ? argv[i + 1] : NULL);
+            }
+            i++;
+            continue;
+        }
         if (strcmp(a, "--set") == 0) {
             if (!has_next)
                 return usage_error("--set needs KEY=VALUE", NULL);
@@ -148,26 +163,12 @@ static int parse_cli(int argc, char **argv, int first, cli *c, int allow_run_opt
             if (!has_next)
                 return usage_error("--restart needs a snapshot file", NULL);
             c->restart = argv[++i];
-        } else if (allow_run_opts && strcmp(a, "--steps") == 0) {
-            if (!has_next || !parse_long(argv[i + 1], &c->steps) || c->steps == 0)
-                return usage_error("--steps needs a positive integer", has_next ? argv[i + 1] : NULL);
-            i++;
-        } else if (allow_run_opts && strcmp(a, "--snapshot-every") == 0) {
-            if (!has_next || !parse_long(argv[i + 1], &c->snap_every) || c->snap_every == 0)
-                return usage_error("--snapshot-every needs a positive integer",
-                                   has_next ? argv[i + 1] : NULL);
-            i++;
         } else if (allow_run_opts && (strcmp(a, "--max-wall-time") == 0 ||
                                       strcmp(a, "--checkpoint-every") == 0)) {
             double *v = a[2] == 'm' ? &c->max_wall : &c->ckpt_every;
             if (!has_next || !parse_duration(argv[i + 1], v))
                 return usage_error(a[2] == 'm' ? "--max-wall-time needs seconds or HH:MM:SS"
                                                : "--checkpoint-every needs seconds or HH:MM:SS",
-                                   has_next ? argv[i + 1] : NULL);
-            i++;
-        } else if (allow_run_opts && strcmp(a, "--keep-checkpoints") == 0) {
-            if (!has_next || !parse_long(argv[i + 1], &c->keep_ckpt) || c->keep_ckpt == 0)
-                return usage_error("--keep-checkpoints needs a positive integer",
                                    has_next ? argv[i + 1] : NULL);
             i++;
         } else if (allow_run_opts && strcmp(a, "--overwrite") == 0) {
