@@ -178,7 +178,7 @@ def hydrostatic(sph, spacing, outdir, sets, threads, scene, timeout):
     """One hydrostatic-tank run with hydrostatic.py's command and fields; the metrics of its
     last snapshot from hydrostatic.analyse, and hydrostatic.py's settling verdict."""
     scene = Path(scene)
-    cmd = [sph, "run", str(scene), "--out", str(outdir), "--quiet",
+    cmd = [sph, "run", str(scene), "--out", str(outdir), "--quiet", "--overwrite",
            "--set", "output.fields=[position,pressure,density,mass,id]"]
     for s in sets:
         cmd += ["--set", s]

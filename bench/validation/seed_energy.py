@@ -67,7 +67,7 @@ SWEEP = {
 def run_sph(sph, scene, integ, outdir, sets, threads):
     """Runs one scene; returns (exit code, stderr, energy rows as a numpy structured array)."""
     cmd = [sph, "run", str(REPO / "drivers" / "scenes" / scene), "--out", str(outdir), "--quiet",
-           "--set", "integrator.name=" + integ, "--set", "output.interval=0"]
+           "--overwrite", "--set", "integrator.name=" + integ, "--set", "output.interval=0"]
     for s in sets:
         cmd += ["--set", s]
     env = dict(os.environ, OMP_NUM_THREADS=str(threads))
