@@ -54,8 +54,10 @@ VARIANTS = [
 ]
 # Columns of the energy log that describe the machine or the layout, not the state.
 CSV_SKIP = {"wall_seconds", "ranks", "imbalance"}
-# Attributes that name the build rather than hold state.
-ATTR_SKIP = {"version", "scene_text"}
+# Attributes that name the build or describe the scene's text rather than hold state: the
+# resolved scene's text (and its digest) gains a line whenever a key is added to the key
+# table, which changes no result.
+ATTR_SKIP = {"version", "scene_text", "scene_hash"}
 
 
 def hash_snapshot(path, h, ignore=()):
