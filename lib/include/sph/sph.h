@@ -19,9 +19,9 @@ extern "C" {
 #endif
 
 #define SPH_VERSION_MAJOR 0
-#define SPH_VERSION_MINOR 1
+#define SPH_VERSION_MINOR 2
 #define SPH_VERSION_PATCH 0
-#define SPH_VERSION_STRING "0.1.0"
+#define SPH_VERSION_STRING "0.2.0"
 
 typedef enum sph_status {
     SPH_OK = 0,

@@ -743,7 +743,9 @@ static sph_status check_header(const char *path, hid_t f, const io_meta *m, int 
     char want[17];
     scene_hash_text(m->scene_text, want);
     if (st == SPH_OK && !hash)
-        st = err_set(err, SPH_ERR_INPUT, "%s: attribute scene_hash missing", path);
+        st = err_set(err, SPH_ERR_INPUT, "%s: attribute scene_hash missing (written by libsph %s: "
+                     "snapshots carry checksums and a scene hash from 0.2.0 on, and only those "
+                     "are restarted)", path, version);
     else if (st == SPH_OK && strcmp(hash, want) != 0)
         st = err_set(err, SPH_ERR_INPUT, "%s: attribute scene_hash holds %s but scene_text hashes "
                      "to %s (the stored scene is corrupt)", path, hash, want);
