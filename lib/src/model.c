@@ -6,17 +6,169 @@
  * - A field is registered only when a pass the scene runs needs it; the registration order
  *   (and so the snapshot's dataset order and the MPI record layout) depends only on the
  *   scene.
+ * - model_finalize_scene is every check `check` and `run` make before building anything:
+ *   what `check` accepts, `run` accepts (up to the state at the start and the disk).
  * - Nothing here runs per pair: after init the step code tests only model.* switches and
  *   calls the scheme's and the integrator's hooks. */
 #include "model.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "integrators/integrator.h"
 #include "particles/build.h"
 #include "physics/neighbours.h"
 #include "schemes/scheme.h"
+
+/* The kernels of each use (density, pressure, viscosity, colour) and the support of the
+ * passes the scene runs: the largest support among the kernels it uses. 0 when a kernel
+ * cannot be set up at the scene's h. */
+static int scene_kernels(const scene *sc, const scheme_ops *sch, kernel_t k[4], double *support)
+{
+    kernel_kind kind[4];
+    sch->kernels(sc, kind);
+    for (int i = 0; i < 4; i++)
+        if (!kernel_setup(&k[i], kind[i], sc->dim, sc->h))
+            return 0;
+    *support = k[0].support;
+    for (int i = 1; i < 4; i++)
+        if ((i != 2 || sc->use_viscosity) && (i != 3 || sc->use_surface))
+            if (k[i].support > *support)
+                *support = k[i].support;
+    return 1;
+}
+
+/* decomposition.axis as an axis index; auto = the longest axis, the first of equals. */
+static int scene_slab_axis(const scene *sc)
+{
+    if (sc->slab_axis != 0)
+        return sc->slab_axis - 1;
+    int axis = 0;
+    for (int k = 1; k < sc->dim; k++)
+        if (sc->domain.hi[k] - sc->domain.lo[k] > sc->domain.hi[axis] - sc->domain.lo[axis])
+            axis = k;
+    return axis;
+}
+
+static int scene_has_walls(const scene *sc)
+{
+    return sc->wall_particles != WALLP_NONE && (sc->box_walls || sc->nobstacles > 0);
+}
+
+/* Layers of wall particles: enough to fill one support unless boundary.layers says. */
+static int scene_wall_layers(const scene *sc, double support)
+{
+    if (!scene_has_walls(sc))
+        return 0;
+    return sc->wall_layers > 0 ? sc->wall_layers : (int)ceil(support / sc->spacing - 1e-9);
+}
+
+/* Lattice points of a box at spacing sp, in double: the count of a bad scene may not fit
+ * an integer. */
+static double box_points(const scene *sc, const scene_box *b, double sp)
+{
+    double n = 1.0;
+    for (int k = 0; k < sc->dim; k++)
+        n *= floor((b->hi[k] - b->lo[k]) / sp + 1e-9);
+    return n;
+}
+
+/* The particles a run can reach: blocks, walls, what the emitters add by run.end_time
+ * (*emitted of them). */
+static double scene_particle_estimate(const scene *sc, int layers, double *emitted)
+{
+    double n = 0.0;
+    *emitted = 0.0;
+    for (int b = 0; b < sc->nblocks; b++)
+        n += box_points(sc, &sc->blocks[b].box,
+                        sc->blocks[b].spacing > 0 ? sc->blocks[b].spacing : sc->spacing);
+    for (int o = 0; o < sc->nobstacles && scene_has_walls(sc); o++)
+        n += box_points(sc, &sc->obstacles[o], sc->spacing);
+    if (sc->box_walls && layers > 0) {
+        double in = 1.0, all = 1.0;
+        for (int k = 0; k < sc->dim; k++) {
+            double c = floor((sc->domain.hi[k] - sc->domain.lo[k]) / sc->spacing + 1e-9);
+            in *= c;
+            all *= c + 2.0 * layers;
+        }
+        n += all - in;
+    }
+    for (int e = 0; e < sc->nemitters; e++) {
+        const scene_emitter *em = &sc->emitters[e];
+        double t1 = em->stop >= 0 && em->stop < sc->t_end ? em->stop : sc->t_end;
+        if (t1 > em->start)
+            *emitted += floor(em->rate * (t1 - em->start));
+    }
+    return n + *emitted;
+}
+
+/* The limits that need the kernels' support: the support against the domain, the
+ * decomposition axis against the dimension, the cells of the grid, and the memory the
+ * particles and cells need against this machine's (estimated from the counts, before any
+ * allocation). Messages name the key that sets the value (scene_fail_key). */
+static sph_status check_costs(const scene *sc, const scheme_ops *sch, sph_error *err)
+{
+    const char *hkey = sc->h > 0.0 && sc->h != sc->h_factor * sc->spacing ? "kernel.h"
+                                                                          : "fluid.spacing";
+    kernel_t k[4];
+    double support = 0.0;
+    if (!scene_kernels(sc, sch, k, &support))
+        return scene_fail_key(sc, hkey, err, "no kernel can be set up with h = %g m", sc->h);
+    double ext = 0.0;
+    for (int a = 0; a < sc->dim; a++)
+        if (sc->domain.hi[a] - sc->domain.lo[a] > ext)
+            ext = sc->domain.hi[a] - sc->domain.lo[a];
+    if (!(support <= ext))
+        return scene_fail_key(sc, hkey, err,
+                              "the kernel support %g m (h = %g m) exceeds the domain's largest "
+                              "extent %g m",
+                              support, sc->h, ext);
+    const int axis = scene_slab_axis(sc);
+    if (axis >= sc->dim)
+        return scene_fail_key(sc, "decomposition.axis", err, "axis %c does not exist in %dD",
+                              'x' + axis, sc->dim);
+    /* The grid as cells_setup_axis makes it, over the domain and its wall layers. */
+    const int layers = scene_wall_layers(sc, support);
+    double cells = 1.0;
+    for (int a = 0; a < sc->dim; a++) {
+        double len = sc->domain.hi[a] - sc->domain.lo[a] + 2.0 * layers * sc->spacing;
+        double nc = floor(len * CELLS_REACH / support);
+        if (nc > (double)(1 << 20))
+            return scene_fail_key(sc, hkey, err,
+                                  "the grid would have %.3g cells along %c (support %g m); "
+                                  "the limit is %d",
+                                  nc, 'x' + a, support, 1 << 20);
+        cells *= nc < 1.0 ? 1.0 : nc;
+    }
+    if (cells >= (double)UINT32_MAX)
+        return scene_fail_key(sc, hkey, err,
+                              "the grid would have %.3g cells (support %g m); the limit is %.3g",
+                              cells, support, (double)UINT32_MAX);
+    double emitted;
+    const double n = scene_particle_estimate(sc, layers, &emitted);
+    const char *nkey = emitted > 0.5 * n ? "fluid.emitters" : "fluid.spacing";
+    if (n >= (double)UINT32_MAX)
+        return scene_fail_key(sc, nkey, err,
+                              "the run would hold %.3g particles; the limit is %.3g", n,
+                              (double)UINT32_MAX);
+    /* At least: position, velocity, acceleration, the scalar fields every scheme has, the
+     * neighbour mask, the permutation scratch and the grid's per-particle arrays. */
+    const double per = 3.0 * sc->dim * sizeof(double) + 6.0 * sizeof(double) +
+                       NBR_MASK_WORDS * sizeof(int64_t) + sc->dim * sizeof(double) +
+                       3.0 * sizeof(uint32_t);
+    const double bytes = n * per + cells * sizeof(uint32_t);
+    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+    const double avail = pages > 0 && page > 0 ? (double)pages * (double)page : INFINITY;
+    if (bytes > avail)
+        return scene_fail_key(sc, n * per >= cells * sizeof(uint32_t) ? nkey : hkey,
+                              err,
+                              "the run needs at least %.3g GB (%.3g particles of %.0f bytes, "
+                              "%.3g cells); this machine has %.3g GB",
+                              bytes / 1e9, n, per, cells, avail / 1e9);
+    return SPH_OK;
+}
 
 sph_status model_finalize_scene(scene *sc, sph_error *err)
 {
@@ -24,6 +176,8 @@ sph_status model_finalize_scene(scene *sc, sph_error *err)
     const scheme_ops *sch = scheme_for(sc->scheme);
     if (st == SPH_OK && sch)
         st = sch->check_scene(sc, err);
+    if (st == SPH_OK && sch)
+        st = check_costs(sc, sch, err);
     return st;
 }
 
@@ -37,7 +191,7 @@ sph_status model_choose(sph_sim *sim)
         return err_set(&sim->err, SPH_ERR_INPUT, "%s: unknown scheme or integrator", sc->file);
     md->summation = !sim->scheme->continuity || sc->density == DENSITY_SUMMATION;
     md->continuity = !md->summation;
-    md->walls = sc->wall_particles != WALLP_NONE && (sc->box_walls || sc->nobstacles > 0);
+    md->walls = scene_has_walls(sc);
     md->adami = md->walls && sc->wall_particles == WALLP_ADAMI;
     md->kick = md->continuity && sim->integ->density_kick;
     md->xsph = sc->use_xsph && sc->xsph_eps > 0.0;
@@ -144,43 +298,29 @@ sph_status model_setup_kernels(sph_sim *sim)
 {
     const scene *sc = &sim->sc;
     sim_model *md = &sim->model;
-    kernel_kind kind[4];
-    sim->scheme->kernels(sc, kind);
-    if (!kernel_setup(&md->kd, kind[0], sc->dim, sc->h) ||
-        !kernel_setup(&md->kp, kind[1], sc->dim, sc->h) ||
-        !kernel_setup(&md->kv, kind[2], sc->dim, sc->h) ||
-        !kernel_setup(&md->kc, kind[3], sc->dim, sc->h))
+    kernel_t k[4];
+    /* model_finalize_scene has checked the kernels, the axis and the grid (so `check`
+     * says what `run` would); a failure here is a scene changed since. */
+    if (!scene_kernels(sc, sim->scheme, k, &md->support))
         return err_set(&sim->err, SPH_ERR_INPUT, "%s: invalid kernel setup (h = %g)", sc->file, sc->h);
-    md->support = md->kd.support;
-    const kernel_t *ks[3] = {&md->kp, &md->kv, &md->kc};
-    for (int i = 0; i < 3; i++)
-        if ((i != 1 || sc->use_viscosity) && (i != 2 || sc->use_surface))
-            if (ks[i]->support > md->support)
-                md->support = ks[i]->support;
+    md->kd = k[0];
+    md->kp = k[1];
+    md->kv = k[2];
+    md->kc = k[3];
     sph_status st = sim->scheme->check_kernels ? sim->scheme->check_kernels(sc, &sim->err) : SPH_OK;
     if (st != SPH_OK)
         return st;
-    int axis = sc->slab_axis - 1;
-    if (sc->slab_axis == 0) { /* auto: the longest axis, the first of equals */
-        axis = 0;
-        for (int k = 1; k < sc->dim; k++)
-            if (sc->domain.hi[k] - sc->domain.lo[k] > sc->domain.hi[axis] - sc->domain.lo[axis])
-                axis = k;
-    }
+    const int axis = scene_slab_axis(sc);
     if (axis >= sc->dim)
-        return err_set(&sim->err, SPH_ERR_INPUT,
-                       "%s: key 'decomposition.axis': axis %c does not exist in %dD", sc->file,
-                       'x' + axis, sc->dim);
+        return scene_fail_key(sc, "decomposition.axis", &sim->err,
+                              "axis %c does not exist in %dD", 'x' + axis, sc->dim);
     sim->dc.slab_axis = axis;
     /* Wall particles lie outside the domain: the grid covers their layers too. */
     double glo[3], ghi[3];
-    md->wall_layers = 0;
-    if (md->walls)
-        md->wall_layers = sc->wall_layers > 0 ? sc->wall_layers
-                                               : (int)ceil(md->support / sc->spacing - 1e-9);
-    for (int k = 0; k < 3; k++) {
-        glo[k] = sc->domain.lo[k] - md->wall_layers * sc->spacing;
-        ghi[k] = sc->domain.hi[k] + md->wall_layers * sc->spacing;
+    md->wall_layers = md->walls ? scene_wall_layers(sc, md->support) : 0;
+    for (int j = 0; j < 3; j++) {
+        glo[j] = sc->domain.lo[j] - md->wall_layers * sc->spacing;
+        ghi[j] = sc->domain.hi[j] + md->wall_layers * sc->spacing;
     }
     if (!cells_setup_axis(&sim->grid, sc->dim, glo, ghi, md->support, axis))
         return err_set(&sim->err, SPH_ERR_INPUT,

@@ -193,6 +193,20 @@ static sph_status start_outputs(sph_sim *sim, int restart)
     return SPH_OK;
 }
 
+/* A start that fails the checks is bad input: name the key that sets what failed (the
+ * mass when given, else the smoothing length or the spacing it derives from), keeping the
+ * check's message. Nothing is written yet. */
+static sph_status refuse_start(sph_sim *sim)
+{
+    char msg[SPH_ERRMSG_LEN];
+    snprintf(msg, sizeof msg, "%s", sim->err.msg);
+    const scene *sc = &sim->sc;
+    const char *key = sc->mass > 0.0 ? "fluid.mass"
+                      : sc->h != sc->h_factor * sc->spacing ? "kernel.h"
+                                                            : "fluid.spacing";
+    return scene_fail_key(sc, key, &sim->err, "the state at the start fails its checks: %s", msg);
+}
+
 sph_status sph_sim_init(sph_sim *sim, const sph_run_options *options, const char *restart_file)
 {
     if (!sim->scene_loaded)
@@ -217,6 +231,8 @@ sph_status sph_sim_init(sph_sim *sim, const sph_run_options *options, const char
     if ((st = rates_density_only(sim)) != SPH_OK)
         return st;
     energy_observe(sim);
+    if (!restart_file && (st = comm_agree(energy_check_start(sim), &sim->err)) != SPH_OK)
+        return refuse_start(sim);
     if (!restart_file) {
         sim->eref.energy0 = sim->energy.kinetic + sim->energy.potential;
         sim->eref.energy_ref = fabs(sim->energy.total);

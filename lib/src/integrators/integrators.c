@@ -26,5 +26,10 @@ sph_status integrator_step(sph_sim *sim)
     if (st != SPH_OK)
         return st;
     sim->clock.dt = sim->sc.adaptive ? cfl_dt(sim) : sim->sc.dt;
+    /* The last step ends the run at run.end_time exactly rather than past it (a run asked
+     * for more steps than end_time holds keeps its step after end_time). */
+    const double left = sim->sc.t_end - sim->clock.time;
+    if (left > 0.0 && sim->clock.dt > left)
+        sim->clock.dt = left;
     return sim->integ->step(sim, sim->clock.dt);
 }

@@ -1,6 +1,7 @@
 /* checkpoint: see checkpoint.h. */
 #include "io/checkpoint.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -258,9 +259,16 @@ int checkpoint_due(sph_sim *sim)
         return sim->clock.step % sim->out.opt.snapshot_every == 0;
     if (sim->sc.output_interval <= 0)
         return 0;
-    if (sim->clock.time >= sim->out.next_output_time - 1e-9 * sim->sc.output_interval) {
-        while (sim->out.next_output_time <= sim->clock.time + 1e-9 * sim->sc.output_interval)
-            sim->out.next_output_time += sim->sc.output_interval;
+    const double iv = sim->sc.output_interval, tol = 1e-9 * iv;
+    double *next = &sim->out.next_output_time;
+    if (sim->clock.time >= *next - tol) {
+        /* One interval at a time, as the series always has; but a step over many intervals,
+         * or a time so large that adding one changes nothing (a restart at 1e308), jumps
+         * straight to the first interval after the time instead of looping for ever. */
+        if ((sim->clock.time - *next) / iv > 64.0 || *next + iv == *next)
+            *next = (floor((sim->clock.time + tol) / iv) + 1.0) * iv;
+        while (*next <= sim->clock.time + tol && *next + iv != *next)
+            *next += iv;
         return 1;
     }
     return 0;

@@ -6,6 +6,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/types.h>
+#include <unistd.h>
 
 #include "base/strbuf.h"
 #include "io/files.h"
@@ -73,6 +74,7 @@ sph_status io_energy_open(io_energy_log *log, const char *dir, const char *name,
     log->fp = fopen(log->path, fresh ? "w" : "a");
     if (!log->fp)
         return err_set(err, SPH_ERR_RUNTIME, "cannot open %s: %s", log->path, strerror(errno));
+    setvbuf(log->fp, NULL, _IONBF, 0); /* lines go out whole by write(2): see io_energy_write */
     if (fresh && (fputs(energy_header, log->fp) < 0 || fflush(log->fp) != 0)) {
         int e = errno;
         fclose(log->fp);
@@ -86,15 +88,34 @@ sph_status io_energy_write(io_energy_log *log, const io_energy_row *w, sph_error
 {
     if (!log->fp)
         return err_set(err, SPH_ERR_RUNTIME, "energy log %s is not open", log->path);
-    int k = fprintf(log->fp,
-                    "%ld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
-                    "%zu,%d,%.17g,%.17g\n",
-                    w->step, w->time, w->dt, w->kinetic, w->potential, w->internal, w->total,
-                    w->wall_loss, w->alpha_mean, w->alpha_min, w->alpha_clamped_fraction,
-                    w->carry_left, w->forced_work, w->particles, w->ranks, w->imbalance,
-                    w->wall_seconds);
-    if (k < 0 || fflush(log->fp) != 0)
-        return err_set(err, SPH_ERR_RUNTIME, "cannot write %s: %s", log->path, strerror(errno));
+    /* One whole line per write: formatted first, then written at once through the
+     * unbuffered stream, so a full disk can tear only this line, which is cut off again. */
+    char line[512];
+    int k = snprintf(line, sizeof line,
+                     "%ld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
+                     "%.17g,%zu,%d,%.17g,%.17g\n",
+                     w->step, w->time, w->dt, w->kinetic, w->potential, w->internal, w->total,
+                     w->wall_loss, w->alpha_mean, w->alpha_min, w->alpha_clamped_fraction,
+                     w->carry_left, w->forced_work, w->particles, w->ranks, w->imbalance,
+                     w->wall_seconds);
+    if (k < 0 || (size_t)k >= sizeof line)
+        return err_set(err, SPH_ERR_RUNTIME, "cannot format a line of %s", log->path);
+    const int fd = fileno(log->fp);
+    const off_t whole = lseek(fd, 0, SEEK_END); /* the end of the last whole line */
+    size_t done = 0;
+    while (done < (size_t)k) {
+        ssize_t r = write(fd, line + done, (size_t)k - done);
+        if (r < 0 && errno == EINTR)
+            continue;
+        if (r <= 0) {
+            int e = r < 0 ? errno : ENOSPC;
+            int cut = whole >= 0 && ftruncate(fd, whole) == 0;
+            return err_set(err, SPH_ERR_RUNTIME, "cannot write %s: %s (%s)", log->path,
+                           strerror(e), cut ? "the log ends at its last whole line"
+                                            : "the last line may be torn");
+        }
+        done += (size_t)r;
+    }
     return SPH_OK;
 }
 

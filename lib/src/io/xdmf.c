@@ -281,7 +281,8 @@ sph_status io_series_scan(io_series *s, const char *dir, const char *name, long 
     closedir(dp);
     if (st != SPH_OK)
         return st;
-    qsort(s->e, (size_t)s->count, sizeof *s->e, entry_cmp);
+    if (s->count > 1) /* a fresh directory has none: qsort must not see a NULL array */
+        qsort(s->e, (size_t)s->count, sizeof *s->e, entry_cmp);
     if (s->count > 0 && (s->dim == 0 || s->nfields == 0)) {
         char path[IO_PATH_MAX];
         if (io_join_path(path, sizeof path, dir, s->e[0].file))

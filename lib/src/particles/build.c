@@ -17,7 +17,8 @@ double build_lattice_mass(const sph_sim *sim, double density)
     for (int a = -reach; a <= reach; a++)
         for (int b = -reach; b <= reach; b++)
             for (int c = (dim == 3 ? -reach : 0); c <= (dim == 3 ? reach : 0); c++) {
-                double r2 = sp * sp * (double)(a * a + b * b + c * c);
+                /* in double: the same exact integer, and no int overflow */
+                double r2 = sp * sp * ((double)a * a + (double)b * b + (double)c * c);
                 sum += kernel_w(&sim->model.kd, r2);
             }
     return density / sum;

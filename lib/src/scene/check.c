@@ -1,7 +1,8 @@
 /* scene/check: scene_finalize, the checks across keys that no single key's reader can make
  * (boxes inside the domain and on the fluid side of every wall plane, stop after start, the
- * scheme's keys against each other) and the derived values (h, h_factor, floor point,
- * sound speed).
+ * scheme's keys against each other, the limits on what drives a run's cost) and the derived
+ * values (h, h_factor, floor point, sound speed, the expected top speed, the default density
+ * band).
  *
  * Invariants:
  * - scene_finalize is idempotent and follows later overrides: derived values are recomputed
@@ -120,8 +121,6 @@ static sph_status check_box(const scene *s, const scene_priv *pv, const list_def
  * shows it), used by the schemes that have a sound speed. */
 static void derive_sound_speed(scene *s, const scene_priv *pv)
 {
-    if (pv->c0_given > 0.0)
-        return;
     double g2 = 0.0, vmax = 0.0, hmax = 0.0;
     for (int a = 0; a < s->dim; a++)
         g2 += s->gravity[a] * s->gravity[a];
@@ -141,7 +140,69 @@ static void derive_sound_speed(scene *s, const scene_priv *pv)
         hmax = top > hmax ? top : hmax;
     }
     double vff = sqrt(2.0 * g * hmax);
+    /* The speed check's reference adds what the scheduled forces can give over the run
+     * (|a| times the part of their window before run.end_time): a pushed block is fast on
+     * purpose. The sound speed keeps its own rule. */
+    double forced = 0.0;
+    for (int f = 0; f < s->nforces; f++) {
+        double a2 = 0.0, t1 = s->forces[f].stop < s->t_end ? s->forces[f].stop : s->t_end;
+        for (int a = 0; a < s->dim; a++)
+            a2 += s->forces[f].accel[a] * s->forces[f].accel[a];
+        if (t1 > s->forces[f].start)
+            forced += sqrt(a2) * (t1 - s->forces[f].start);
+    }
+    s->expected_speed = vff + vmax + forced;
+    if (pv->c0_given > 0.0)
+        return;
     s->sound_speed = 10.0 * (vff > vmax ? vff : vmax);
+}
+
+/* checks.density_min/max when not given: for wcsph a band around rho_0 that no stable run
+ * leaves (the Tait EOS at 2 rho_0 is 2^7 B: the run has blown up). The lower bound only for
+ * the integrated density: a summed density is short of neighbours at the free surface. The
+ * graphics scheme's densities (rest density 0, pure repulsion) have no such band. */
+static void derive_checks(scene *s, const scene_priv *pv)
+{
+    const int wc = s->scheme == SCHEME_WCSPH && s->rest_density > 0.0;
+    if (pv->top[find_top("checks.density_min")].src == SRC_DEFAULT)
+        s->check_density_min = wc && s->density == DENSITY_CONTINUITY ? 0.5 * s->rest_density : 0.0;
+    if (pv->top[find_top("checks.density_max")].src == SRC_DEFAULT)
+        s->check_density_max = wc ? 2.0 * s->rest_density : 0.0;
+}
+
+/* The limits on what drives the cost of a run and that one scene alone can check: h against
+ * the spacing (the neighbours per particle and the lattice-mass sum grow as (h/s)^dim), the
+ * step against the run, the output interval against the step. The grid and the particle
+ * count need the kernels' support: model_finalize_scene checks them. */
+static sph_status check_limits(const scene *s, const scene_priv *pv, sph_error *err)
+{
+    char x[40], y[40];
+    const double ratio = s->h / s->spacing;
+    if (!(ratio <= SCENE_MAX_H_RATIO)) {
+        const char *key = pv->h_given > 0.0 ? "kernel.h" : "kernel.h_factor";
+        fmt_num(x, sizeof x, s->h);
+        fmt_num(y, sizeof y, s->spacing);
+        return scene_fail_key(s, key, err,
+                              "h = %s m is %.3g times fluid.spacing %s m; the limit is %g "
+                              "(neighbours per particle grow as (h/spacing)^dim)",
+                              x, ratio, y, (double)SCENE_MAX_H_RATIO);
+    }
+    if (s->dt > s->t_end) {
+        fmt_num(x, sizeof x, s->dt);
+        fmt_num(y, sizeof y, s->t_end);
+        return scene_fail_key(s, "integrator.dt", err,
+                              "the step %s s is longer than the run (run.end_time %s s)", x, y);
+    }
+    if (s->output_interval > 0.0 && !s->adaptive && s->output_interval < s->dt) {
+        fmt_num(x, sizeof x, s->output_interval);
+        fmt_num(y, sizeof y, s->dt);
+        return scene_fail_key(s, "output.interval", err,
+                              "%s s is shorter than the step integrator.dt %s s (a snapshot "
+                              "every step at most: give at least the step, or use "
+                              "--snapshot-every)",
+                              x, y);
+    }
+    return SPH_OK;
 }
 
 static sph_status check_obstacles_have_particles(const scene *s, const scene_priv *pv,
@@ -264,6 +325,7 @@ sph_status scene_finalize(scene *s, sph_error *err)
     if ((st = check_obstacles_have_particles(s, pv, err)))
         return st;
     derive_sound_speed(s, pv);
+    derive_checks(s, pv);
     s->alpha_clamp_tol = 1e-9;
-    return SPH_OK;
+    return check_limits(s, pv, err);
 }

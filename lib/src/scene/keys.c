@@ -309,12 +309,24 @@ const key_def top_keys[] = {
      .doc = "stop when the total energy exceeds this multiple of its start (of its first "
             "non-zero value when the start is 0, as in a tank being filled); 0 = off",
      AT(scene, check_energy_factor)},
-    {.path = "checks.density_min", .type = KT_DOUBLE, .def = "0", GE(0), .unit = "kg/m^3",
-     .doc = "stop when a particle's density falls below this; 0 = off",
+    {.path = "checks.density_min", .type = KT_DOUBLE, .flags = KF_DERIVED, .def = "0", GE(0),
+     .unit = "kg/m^3", .def_doc = "0.5 rho_0 (wcsph, continuity), off (otherwise)",
+     .doc = "stop when a fluid particle's density falls below this; 0 = off",
      AT(scene, check_density_min)},
-    {.path = "checks.density_max", .type = KT_DOUBLE, .def = "0", GE(0), .unit = "kg/m^3",
-     .doc = "stop when a particle's density rises above this; 0 = off",
+    {.path = "checks.density_max", .type = KT_DOUBLE, .flags = KF_DERIVED, .def = "0", GE(0),
+     .unit = "kg/m^3", .def_doc = "2 rho_0 (wcsph), off (graphics)",
+     .doc = "stop when a fluid particle's density rises above this; 0 = off",
      AT(scene, check_density_max)},
+    {.path = "checks.speed_factor", .type = KT_DOUBLE, .def = "10", GE(0), .unit = "1",
+     .doc = "stop when a fluid particle's speed exceeds this multiple of the scene's expected "
+            "top speed (sqrt(2 g H) of the highest fluid plus the fastest initial velocity "
+            "plus what the scheduled forces add); 0 = off",
+     AT(scene, check_speed_factor)},
+    {.path = "checks.step_distance", .type = KT_DOUBLE, .def = "5", GE(0), .unit = "1",
+     .doc = "stop when a fluid particle moves more than this many smoothing lengths h in one "
+            "step (|v| dt: a step that carries a particle past its neighbours is no stable "
+            "step); 0 = off",
+     AT(scene, check_step_distance)},
     {.path = "checks.domain", .type = KT_BOOL, .def = "true",
      .doc = "stop when a particle is more than one kernel support outside a walled domain "
             "face, or more than 10 times the domain's extent beyond the open top (non-finite "

@@ -810,6 +810,47 @@ static void release(scene *s)
     memset(s, 0, sizeof *s);
 }
 
+/* The limits checked before libyaml builds a document (SCENE_MAX_TEXT_BYTES,
+ * SCENE_MAX_DEPTH): the loader is slow on deep nesting (a 200 KB scene of brackets took
+ * 41 s) and a scene needs a few levels, so the events are scanned first and the scan stops
+ * at the first level too deep. */
+static sph_status check_shape(const char *text, const char *file, sph_error *err)
+{
+    const size_t n = strlen(text);
+    if (n > SCENE_MAX_TEXT_BYTES) {
+        int line = 1;
+        for (size_t i = 0; i < SCENE_MAX_TEXT_BYTES; i++)
+            line += text[i] == '\n';
+        return err_set(err, SPH_ERR_INPUT,
+                       "%s:%d: the scene is %zu bytes; the limit is %u bytes (this line "
+                       "crosses it)",
+                       file, line, n, SCENE_MAX_TEXT_BYTES);
+    }
+    yaml_parser_t parser;
+    if (!yaml_parser_initialize(&parser))
+        return err_set(err, SPH_ERR_RUNTIME, "%s: out of memory", file);
+    yaml_parser_set_input_string(&parser, (const unsigned char *)text, n);
+    sph_status st = SPH_OK;
+    int depth = 0, done = 0;
+    while (!done && st == SPH_OK) {
+        yaml_event_t ev;
+        if (!yaml_parser_parse(&parser, &ev))
+            break; /* the loader reports the syntax error with its context */
+        if (ev.type == YAML_SEQUENCE_START_EVENT || ev.type == YAML_MAPPING_START_EVENT) {
+            if (++depth > SCENE_MAX_DEPTH)
+                st = err_set(err, SPH_ERR_INPUT,
+                             "%s:%d: nesting deeper than %d levels of mappings and sequences "
+                             "(the limit; a scene needs 4)",
+                             file, (int)ev.start_mark.line + 1, SCENE_MAX_DEPTH);
+        } else if (ev.type == YAML_SEQUENCE_END_EVENT || ev.type == YAML_MAPPING_END_EVENT)
+            depth--;
+        done = ev.type == YAML_STREAM_END_EVENT;
+        yaml_event_delete(&ev);
+    }
+    yaml_parser_delete(&parser);
+    return st;
+}
+
 sph_status scene_parse(scene *s, const char *text, const char *file, sph_error *err)
 {
     yaml_parser_t parser;
@@ -822,6 +863,8 @@ sph_status scene_parse(scene *s, const char *text, const char *file, sph_error *
     snprintf(s->file, sizeof s->file, "%s", file);
     if (!text)
         return err_set(err, SPH_ERR_INPUT, "%s: no scene text", file);
+    if ((st = check_shape(text, file, err)) != SPH_OK)
+        return st;
     s->text = str_dup(text);
     s->priv = calloc(1, sizeof(scene_priv));
     if (!s->text || !s->priv) {
@@ -871,7 +914,7 @@ sph_status scene_load_file(scene *s, const char *path, sph_error *err)
                        strerror(errno));
     /* Scene files are small; a cap keeps a wrong path (a snapshot, a device) from being
      * read whole. */
-    const size_t cap = 16u << 20;
+    const size_t cap = SCENE_MAX_TEXT_BYTES;
     char *buf = malloc(cap + 1);
     if (!buf) {
         fclose(f);
@@ -886,8 +929,8 @@ sph_status scene_load_file(scene *s, const char *path, sph_error *err)
     }
     if (n > cap) {
         free(buf);
-        return err_set(err, SPH_ERR_INPUT, "%s: larger than %zu bytes; not a scene file", path,
-                       cap);
+        return err_set(err, SPH_ERR_INPUT, "%s:1: larger than %zu bytes (the limit of a scene "
+                       "file)", path, cap);
     }
     buf[n] = '\0';
     if (strlen(buf) != n) {

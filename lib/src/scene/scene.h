@@ -162,8 +162,11 @@ typedef struct scene {
 
     /* failure detection (checks.*) */
     double check_energy_factor; /* 0 = off */
-    double check_density_min, check_density_max; /* kg/m^3, 0 = off */
+    double check_density_min, check_density_max; /* kg/m^3, 0 = off; wcsph: derived */
     int check_domain;
+    double check_speed_factor; /* checks.speed_factor: |v| above this x expected_speed; 0 = off */
+    double check_step_distance; /* checks.step_distance: |v| dt above this x h stops; 0 = off */
+    double expected_speed;     /* not a key: the scene's expected top speed, m/s (derived) */
 
     /* decomposition.* (MPI) */
     int slab_axis;        /* 0 = auto (longest), 1 = x, 2 = y, 3 = z */
@@ -195,6 +198,12 @@ sph_status scene_fail_key(const scene *s, const char *path, sph_error *err, cons
 #endif
     ;
 void scene_free(scene *s);
+
+/* Limits that keep every value validation accepts affordable (scene/check.c, model.c, read.c
+ * check them; README.md lists them). */
+#define SCENE_MAX_H_RATIO 8          /* h / fluid.spacing */
+#define SCENE_MAX_TEXT_BYTES (1u << 20) /* a scene's YAML text */
+#define SCENE_MAX_DEPTH 16           /* nesting of YAML mappings and sequences */
 /* The markdown table of every key (drivers/scenes/README.md holds it between
  * <!-- keys:begin --> and <!-- keys:end -->; a test keeps the two equal). malloc'ed. */
 char *scene_keys_markdown(void);

@@ -77,8 +77,8 @@ void energy_observe(sph_sim *sim)
     }
 }
 
-/* Failure detection (checks.*): non-finite state, particles outside the domain, densities
- * outside the scene's band. Stops with the step, the particle and the check named. */
+/* Failure detection (checks.*): non-finite state, particles outside the domain, speeds
+ * above the scene's expected top speed or h per step, densities outside the scene's band. Stops with the step, the particle and the check named. */
 static sph_status particle_failure(sph_sim *sim, size_t i, const char *what)
 {
     const int dim = sim->sc.dim;
@@ -101,18 +101,28 @@ sph_status energy_check_state(sph_sim *sim)
     const scene *sc = &sim->sc;
     const double *x = fields_data(r, sim->f.pos), *v = fields_data(r, sim->f.vel);
     const double *rho = fields_data(r, sim->f.rho);
-    size_t bad_nan = n, bad_dom = n, bad_rho = n;
+    size_t bad_nan = n, bad_dom = n, bad_rho = n, bad_v = n, bad_dx = n;
     const double slack = sim->model.support;
+    /* A finite blow-up (a stiff EOS under a step too long for it) passes the other checks
+     * for many steps: a speed far above any the scene can reach, or a step that carries a
+     * particle past several smoothing lengths, is one. */
+    const double vtop = sc->check_speed_factor * sc->expected_speed;
+    const double vtop2 = vtop > 0.0 ? vtop * vtop : INFINITY;
+    const double dmax = sc->check_step_distance * sim->model.kd.h;
+    const double vdx = sim->clock.dt > 0.0 ? dmax / sim->clock.dt : INFINITY;
+    const double vdx2 = dmax > 0.0 ? vdx * vdx : INFINITY;
     const int dom = sc->check_domain;
     const double rmin = sc->check_density_min, rmax = sc->check_density_max;
     const uint8_t *wall = sim->f.wall >= 0 ? fields_data(r, sim->f.wall) : NULL;
-#pragma omp parallel for reduction(min : bad_nan, bad_dom, bad_rho) schedule(static) if(n >= SPH_PAR_MIN)
+#pragma omp parallel for reduction(min : bad_nan, bad_dom, bad_rho, bad_v, bad_dx) schedule(static) if(n >= SPH_PAR_MIN)
     for (size_t i = 0; i < n; i++) {
         int finite = 1, outside = 0;
+        double vv = 0.0;
         const int fluid = !(wall && wall[i]); /* walls lie outside the domain, at rest */
         for (int k = 0; k < dim; k++) {
             double xi = x[i * (size_t)dim + k], vi = v[i * (size_t)dim + k];
             finite &= isfinite(xi) && isfinite(vi);
+            vv += vi * vi;
             int open_hi = sc->box_open_top && sim->model.zhat[k] > 0.5;
             int open_lo = sc->box_open_top && sim->model.zhat[k] < -0.5;
             /* An open face lets splashes out, but not without end: a particle ten times the
@@ -126,6 +136,10 @@ sph_status energy_check_state(sph_sim *sim)
             bad_nan = i;
         if (dom && fluid && outside && i < bad_dom)
             bad_dom = i;
+        if (fluid && vv > vtop2 && i < bad_v)
+            bad_v = i;
+        if (fluid && vv > vdx2 && i < bad_dx)
+            bad_dx = i;
         if (((fluid && ((rmin > 0 && rho[i] < rmin) || (rmax > 0 && rho[i] > rmax))) ||
              !isfinite(rho[i])) &&
             i < bad_rho)
@@ -137,6 +151,20 @@ sph_status energy_check_state(sph_sim *sim)
     if (bad_dom < n)
         return particle_failure(sim, bad_dom, "check domain: left the domain by more than one "
                                               "kernel support");
+    if (bad_v < n) {
+        char what[200];
+        snprintf(what, sizeof what, "check speed: faster than %g m/s, %g times the scene's "
+                 "expected top speed %g m/s (checks.speed_factor)", vtop, sc->check_speed_factor,
+                 sc->expected_speed);
+        return particle_failure(sim, bad_v, what);
+    }
+    if (bad_dx < n) {
+        char what[200];
+        snprintf(what, sizeof what, "check step distance: faster than %g m/s, so the step "
+                 "moved it more than %g h = %g m (checks.step_distance)", vdx,
+                 sc->check_step_distance, dmax);
+        return particle_failure(sim, bad_dx, what);
+    }
     if (bad_rho < n) {
         char what[160];
         snprintf(what, sizeof what, "check density: outside the band [%g, %g] kg/m^3 "
@@ -144,6 +172,23 @@ sph_status energy_check_state(sph_sim *sim)
         return particle_failure(sim, bad_rho, what);
     }
     return SPH_OK;
+}
+
+sph_status energy_check_start(sph_sim *sim)
+{
+    const size_t n = sim->reg.n;
+    const double *m = fields_data(&sim->reg, sim->f.mass);
+    const double *rho = fields_data(&sim->reg, sim->f.rho);
+    for (size_t i = 0; i < n; i++) {
+        if (!(isfinite(m[i]) && m[i] > 0.0)) {
+            char what[120];
+            snprintf(what, sizeof what, "mass %g kg is not finite and positive", m[i]);
+            return particle_failure(sim, i, what);
+        }
+        if (!isfinite(rho[i]))
+            return particle_failure(sim, i, "the density at the start is not finite");
+    }
+    return energy_check_state(sim);
 }
 
 /* checks.energy_factor, after the energies of the step are summed. */

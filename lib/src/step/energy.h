@@ -23,6 +23,10 @@ double energy_particle(const sph_sim *sim, size_t i, const double *v);
 void energy_observe(sph_sim *sim);
 /* checks.*: non-finite state, particles outside the domain, densities outside the band. */
 sph_status energy_check_state(sph_sim *sim);
+/* The state a fresh run starts from, before anything is written: masses finite and
+ * positive, densities finite, then energy_check_state (a scene whose start fails them is
+ * bad input, not a failed run). */
+sph_status energy_check_start(sph_sim *sim);
 /* checks.energy_factor, after energy_observe. */
 sph_status energy_check_total(sph_sim *sim);
 
