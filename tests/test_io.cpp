@@ -325,7 +325,8 @@ TEST(IoSnapshot, NonexistentDirectoryFailsWithMessageAndLeavesNothing)
     char file[1024] = "unchanged";
     sph_error err = {{0}};
     EXPECT_EQ(io_write_snapshot(target.c_str(), "dam", &w.r, &m, file, &err), SPH_ERR_RUNTIME);
-    EXPECT_NE(std::string(err.msg).find("H5Fcreate failed on " + target + "/dam_000100.h5.tmp"),
+    // The serial writer makes the file in memory and writes its image itself.
+    EXPECT_NE(std::string(err.msg).find("cannot create " + target + "/dam_000100.h5.tmp: No such"),
               std::string::npos)
         << err.msg;
     EXPECT_STREQ(file, "unchanged");

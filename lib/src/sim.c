@@ -255,8 +255,9 @@ int sph_sim_done(const sph_sim *sim)
         return sim->clock.step - sim->clock.first_step >= sim->out.opt.steps;
     if (sim->sc.max_steps > 0 && sim->clock.step >= sim->sc.max_steps)
         return 1;
-    /* Half a step of tolerance so round-off in the accumulated time cannot add a step. */
-    return sim->clock.time >= sim->sc.t_end - 0.5 * sim->clock.dt;
+    /* A tolerance so round-off in the accumulated time cannot add a step; a real remainder
+     * is a last step shortened to end at run.end_time (integrator_step). */
+    return sim->clock.time >= sim->sc.t_end - SIM_TIME_TOL * sim->clock.dt;
 }
 
 /* A failed check: write the last state for inspection, keeping the check's message (a

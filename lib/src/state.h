@@ -32,6 +32,11 @@
 #include "physics/kernels.h"
 #include "scene/scene.h"
 
+/* A part of a step below this fraction of it, left before run.end_time, is rounding of the
+ * summed time, not a step to take: the run is done (sph_sim_done) and no step is clamped to
+ * it (integrator_step). */
+#define SIM_TIME_TOL 1e-6
+
 #ifdef __cplusplus
 extern "C" {
 #endif

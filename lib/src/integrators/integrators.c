@@ -29,7 +29,7 @@ sph_status integrator_step(sph_sim *sim)
     /* The last step ends the run at run.end_time exactly rather than past it (a run asked
      * for more steps than end_time holds keeps its step after end_time). */
     const double left = sim->sc.t_end - sim->clock.time;
-    if (left > 0.0 && sim->clock.dt > left)
+    if (left > SIM_TIME_TOL * sim->clock.dt && sim->clock.dt > left)
         sim->clock.dt = left;
     return sim->integ->step(sim, sim->clock.dt);
 }

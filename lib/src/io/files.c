@@ -72,7 +72,7 @@ sph_status io_commit_tmp(const char *tmp, const char *path, sph_error *err)
     return rename_tmp(tmp, path, err);
 }
 
-sph_status io_write_text_atomic(const char *path, const char *text, sph_error *err)
+sph_status io_write_bytes_atomic(const char *path, const void *data, size_t len, sph_error *err)
 {
     char tmp[IO_PATH_MAX + 8];
     if (!io_tmp_name(tmp, sizeof tmp, path))
@@ -80,8 +80,7 @@ sph_status io_write_text_atomic(const char *path, const char *text, sph_error *e
     FILE *fp = fopen(tmp, "w");
     if (!fp)
         return err_set(err, SPH_ERR_RUNTIME, "cannot create %s: %s", tmp, strerror(errno));
-    size_t len = strlen(text);
-    int bad = fwrite(text, 1, len, fp) != len || fflush(fp) != 0 || fsync(fileno(fp)) != 0;
+    int bad = fwrite(data, 1, len, fp) != len || fflush(fp) != 0 || fsync(fileno(fp)) != 0;
     int e = errno;
     if (fclose(fp) != 0 && !bad) {
         bad = 1;
@@ -92,6 +91,11 @@ sph_status io_write_text_atomic(const char *path, const char *text, sph_error *e
         return err_set(err, SPH_ERR_RUNTIME, "cannot write %s: %s", tmp, strerror(e));
     }
     return rename_tmp(tmp, path, err);
+}
+
+sph_status io_write_text_atomic(const char *path, const char *text, sph_error *err)
+{
+    return io_write_bytes_atomic(path, text, strlen(text), err);
 }
 
 sph_status io_make_dirs(const char *dir, sph_error *err)

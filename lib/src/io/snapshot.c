@@ -297,6 +297,12 @@ static char *get_str_attr(hid_t loc, const char *name)
     return s;
 }
 
+/* The bytes of a snapshot made in memory. */
+typedef struct io_image {
+    void *data;
+    ssize_t len;
+} io_image;
+
 typedef struct h5_handles {
     hid_t f, g, d, sp;
 } h5_handles;
@@ -383,7 +389,7 @@ static sph_status write_dataset(h5_handles *h, const char *file, const char *nam
  * the MPI-IO access list. */
 static sph_status write_snapshot_file(const char *tmp, const fields_registry *r, const io_meta *m,
                                       const io_rows *rows, hid_t fapl, const int64_t *index,
-                                      sph_error *err)
+                                      io_image *image, sph_error *err)
 {
     h5_handles h = {-1, -1, -1, -1};
     sph_status st = SPH_OK;
@@ -461,6 +467,14 @@ static sph_status write_snapshot_file(const char *tmp, const fields_registry *r,
 
     H5Gclose(h.g);
     h.g = -1;
+    /* A file in memory (image): its bytes, taken before the close frees them. */
+    if (image && (H5Fflush(h.f, H5F_SCOPE_LOCAL) < 0 ||
+                  (image->len = H5Fget_file_image(h.f, NULL, 0)) <= 0 ||
+                  !(image->data = malloc((size_t)image->len)) ||
+                  H5Fget_file_image(h.f, image->data, (size_t)image->len) != image->len)) {
+        st = h5_fail(err, SPH_ERR_RUNTIME, "H5Fget_file_image", tmp, NULL);
+        goto fail;
+    }
     /* Close errors matter: this is where buffered data reaches the file. */
     herr_t rc = H5Fclose(h.f);
     h.f = -1;
@@ -518,14 +532,24 @@ sph_status io_write_snapshot(const char *dir, const char *name, const fields_reg
     const io_rows rows = {r->n, 0, r->n, H5P_DEFAULT, 0};
     io_h5_quiet q;
     io_h5_quiet_begin(&q);
-    st = write_snapshot_file(tmp, r, m, &rows, H5P_DEFAULT, index, err);
+    /* The file is made in memory (the core driver, no backing store) and its image written
+     * by io_write_bytes_atomic: HDF5 1.10 cannot close a file whose flush failed (a full
+     * disk): its id stays open over freed state and HDF5's clean-up at exit crashes. A
+     * memory file always closes; a failed write(2) is reported, and the process lives on. */
+    io_image image = {NULL, 0};
+    hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+    if (fapl < 0 || H5Pset_fapl_core(fapl, 1u << 20, 0) < 0)
+        st = h5_fail(err, SPH_ERR_RUNTIME, "H5Pset_fapl_core", tmp, NULL);
+    else
+        st = write_snapshot_file(tmp, r, m, &rows, fapl, index, &image, err);
+    if (fapl >= 0)
+        H5Pclose(fapl);
     io_h5_quiet_end(&q);
     free(index);
-    if (st != SPH_OK) {
-        remove(tmp);
-        return st;
-    }
-    if ((st = io_commit_tmp(tmp, path, err)) != SPH_OK)
+    if (st == SPH_OK)
+        st = io_write_bytes_atomic(path, image.data, (size_t)image.len, err);
+    free(image.data);
+    if (st != SPH_OK)
         return st;
     if (path_out)
         snprintf(path_out, 1024, "%s", file);
@@ -563,7 +587,7 @@ sph_status io_write_snapshot_parallel(const char *dir, const char *name,
     const int attempted = (st = comm_agree(st, err)) == SPH_OK; /* the same on every rank */
     if (attempted) {
         const io_rows rows = {r->n, (size_t)offset, (size_t)total, dxpl, 1};
-        st = write_snapshot_file(tmp, r, m, &rows, fapl, index, err);
+        st = write_snapshot_file(tmp, r, m, &rows, fapl, index, NULL, err);
     }
     if (dxpl >= 0)
         H5Pclose(dxpl);
