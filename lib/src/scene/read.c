@@ -840,7 +840,7 @@ static sph_status check_shape(const char *text, const char *file, sph_error *err
             if (++depth > SCENE_MAX_DEPTH)
                 st = err_set(err, SPH_ERR_INPUT,
                              "%s:%d: nesting deeper than %d levels of mappings and sequences "
-                             "(the limit; a scene needs 4)",
+                             "(the limit)",
                              file, (int)ev.start_mark.line + 1, SCENE_MAX_DEPTH);
         } else if (ev.type == YAML_SEQUENCE_END_EVENT || ev.type == YAML_MAPPING_END_EVENT)
             depth--;

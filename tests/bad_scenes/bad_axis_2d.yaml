@@ -1,0 +1,15 @@
+# expect: bad_axis_2d.yaml:15: key 'decomposition.axis': axis z does not exist in 2D
+scene:
+  name: bad
+  dimension: 2
+domain:
+  lo: [0, 0]
+  hi: [1, 1]
+fluid:
+  spacing: 0.1
+  blocks:
+    - {lo: [0, 0], hi: [0.5, 0.5]}
+run:
+  end_time: 1
+decomposition:
+  axis: z

@@ -1,0 +1,261 @@
+// No value that validation accepts may hang, overflow or crash, and `check` says what `run`
+// would: each case runs the program under a timeout (a hang fails it as exit 124) and asks
+// for the exit code (2 bad input, 1 a failed run), a located message and, for bad input,
+// no output directory. Bad scenes with a fixed message live in tests/bad_scenes/.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <sys/stat.h>
+
+#include "io/energy_log.h"
+#include "state.h"
+#include "test_util.h"
+
+using namespace sphtest;
+
+namespace {
+
+std::string scene_path(const std::string &name) { return source_dir() + "/drivers/scenes/" + name; }
+
+bool contains(const std::string &s, const std::string &part) { return s.find(part) != std::string::npos; }
+
+// `sph ARGS` under a 30 s timeout: far above what every case needs (a few seconds).
+int sph(const std::string &args, std::string *out)
+{
+    return run("timeout 30 " + sph_exe() + " " + args, out);
+}
+
+// Bad input: exit 2 from run and from check, the message names the key (and where it was
+// set), nothing written.
+void expect_refused(const std::string &scene, const std::string &sets, const std::string &part)
+{
+    std::string d = make_temp_dir("refuse"), out;
+    EXPECT_EQ(sph("run " + scene_path(scene) + " " + sets + " --steps 3 --out " + d + "/o", &out), 2)
+        << out;
+    EXPECT_TRUE(contains(out, part)) << out;
+    EXPECT_FALSE(file_exists(d + "/o")) << "bad input wrote output";
+    EXPECT_EQ(sph("check " + scene_path(scene) + " " + sets, &out), 2) << "check must agree: " << out;
+    EXPECT_TRUE(contains(out, part)) << out;
+}
+
+TEST(Hardening, OutputIntervalFarBelowTheStepIsRefused)
+{
+    expect_refused("block_in_box.yaml", "--set output.interval=1e-300",
+                   "--set output.interval: 1e-300 s is shorter than the step integrator.dt");
+    expect_refused("block_in_box.yaml", "--set output.interval=1e-12",
+                   "--set output.interval: 1e-12 s is shorter than the step");
+}
+
+TEST(Hardening, AdaptiveRunWithTinyOutputIntervalEnds)
+{
+    // Adaptive steps may be far below integrator.dt, so the interval is not refused: the
+    // next output time must still jump past the time instead of stepping 1e9 intervals.
+    std::string d = make_temp_dir("tinyiv"), out;
+    EXPECT_EQ(sph("run " + scene_path("block_in_box.yaml") +
+                      " --set integrator.adaptive=true --set output.interval=1e-12 --steps 3 "
+                      "--quiet --out " + d,
+                  &out),
+              0)
+        << out;
+    EXPECT_TRUE(file_exists(d + "/block_in_box_000003.h5"));
+}
+
+TEST(Hardening, StepLongerThanTheRunIsRefused)
+{
+    expect_refused("block_in_box.yaml", "--set integrator.dt=1e10",
+                   "--set integrator.dt: the step 10000000000 s is longer than the run");
+}
+
+TEST(Hardening, LastStepEndsAtEndTimeExactly)
+{
+    // end_time 0.01 with dt 0.004: two full steps and one of 0.002.
+    std::string d = make_temp_dir("endtime"), out;
+    ASSERT_EQ(sph("run " + scene_path("block_in_box.yaml") +
+                      " --set run.end_time=0.01 --quiet --out " + d,
+                  &out),
+              0)
+        << out;
+    std::string log = read_file(d + "/block_in_box_energy.csv");
+    size_t last = log.rfind('\n', log.size() - 2);
+    std::string line = log.substr(last + 1);
+    EXPECT_EQ(line.rfind("3,0.01,", 0), 0u) << line;
+}
+
+TEST(Hardening, LargeSmoothingLengthIsRefusedBeforeAnyWork)
+{
+    expect_refused("block_into_pool.yaml", "--set kernel.h=1e6",
+                   "--set kernel.h: h = 1000000 m is 5e+07 times fluid.spacing 0.02 m; the limit is 8");
+    expect_refused("dam_break_2d.yaml", "--set kernel.h=1e300", "--set kernel.h: h = 1e+300 m");
+}
+
+TEST(Hardening, FineSpacingAndMissingAxisFailInCheckToo)
+{
+    expect_refused("block_in_box.yaml", "--set fluid.spacing=1e-6",
+                   "--set fluid.spacing: the grid would have");
+    expect_refused("dam_break_2d.yaml", "--set decomposition.axis=z",
+                   "--set decomposition.axis: axis z does not exist in 2D");
+    expect_refused("dam_break_3d.yaml", "--set fluid.spacing=0.0005",
+                   "--set fluid.spacing: the run needs at least");
+}
+
+TEST(Hardening, InitialStateIsCheckedBeforeTheFirstSnapshot)
+{
+    // A mass validation accepts whose summed density overflows: refused as bad input,
+    // naming the key, with nothing written.
+    std::string d = make_temp_dir("start"), out;
+    EXPECT_EQ(sph("run " + scene_path("dam_break_2d.yaml") + " --set fluid.mass=1e305 --steps 3 --out " +
+                      d + "/o",
+                  &out),
+              2)
+        << out;
+    EXPECT_TRUE(contains(out, "--set fluid.mass: the state at the start fails its checks")) << out;
+    EXPECT_TRUE(contains(out, "density at the start is not finite")) << out;
+    EXPECT_FALSE(file_exists(d + "/o"));
+}
+
+TEST(Hardening, FiniteBlowUpStopsEarly)
+{
+    std::string d = make_temp_dir("blowup"), out;
+    const std::string args = "run " + scene_path("dam_break_2d.yaml") +
+                             " --set integrator.name=leapfrog --set fluid.stiffness=1e9 "
+                             "--steps 300 --quiet --out " + d;
+    EXPECT_EQ(sph(args, &out), 1) << out;
+    EXPECT_TRUE(contains(out, "check speed")) << out;
+    EXPECT_TRUE(contains(out, "checks.speed_factor")) << out;
+    // Off, the same run goes on (for a few steps here).
+    std::string d2 = make_temp_dir("blowup_off");
+    EXPECT_EQ(sph("run " + scene_path("dam_break_2d.yaml") +
+                      " --set integrator.name=leapfrog --set fluid.stiffness=1e9 "
+                      "--set checks.speed_factor=0 --set checks.step_distance=0 --steps 5 "
+                      "--quiet --out " + d2,
+                  &out),
+              0)
+        << out;
+}
+
+TEST(Hardening, WcsphDensityBandIsOnByDefault)
+{
+    std::string out;
+    ASSERT_EQ(sph("check " + scene_path("dam_break_2d_wcsph.yaml"), &out), 0) << out;
+    EXPECT_TRUE(contains(out, "density_min: 500")) << out;
+    EXPECT_TRUE(contains(out, "density_max: 2000")) << out;
+}
+
+TEST(Hardening, DeepNestingAndLargeScenesAreRejectedBeforeLibyamlLoads)
+{
+    std::string d = make_temp_dir("nest"), out;
+    {
+        std::ofstream f(d + "/deep.yaml");
+        f << "scene:\n  name: x\nx: " << std::string(100000, '[') << std::string(100000, ']') << "\n";
+    }
+    EXPECT_EQ(sph("check " + d + "/deep.yaml", &out), 2) << out;
+    EXPECT_TRUE(contains(out, d + "/deep.yaml:3: nesting deeper than 16 levels")) << out;
+    {
+        std::ofstream f(d + "/big.yaml");
+        f << "scene:\n  name: x\n";
+        for (int i = 0; i < 40000; i++)
+            f << "# padding padding padding padding\n";
+    }
+    EXPECT_EQ(sph("check " + d + "/big.yaml", &out), 2) << out;
+    EXPECT_TRUE(contains(out, d + "/big.yaml:1: larger than 1048576 bytes")) << out;
+}
+
+TEST(Hardening, RestartAtHugeTimeEnds)
+{
+    // A snapshot whose time is 1e308: the output times must not be stepped up to it.
+    std::string d = make_temp_dir("hugetime"), out;
+    sph_sim *sim;
+    ASSERT_EQ(sph_sim_create(&sim), SPH_OK);
+    ASSERT_EQ(sph_sim_load_scene_file(sim, scene_path("block_in_box.yaml").c_str()), SPH_OK);
+    sph_run_options o{};
+    o.write_outputs = 1;
+    o.out_dir = d.c_str();
+    ASSERT_EQ(sph_sim_init(sim, &o, nullptr), SPH_OK) << sph_sim_error(sim);
+    sim->clock.time = 1e308;
+    sim->clock.step = 7;
+    ASSERT_EQ(sph_sim_write_snapshot(sim), SPH_OK) << sph_sim_error(sim);
+    sph_sim_finish(sim);
+    sph_sim_destroy(sim);
+    const std::string snap = d + "/block_in_box_000007.h5";
+    ASSERT_TRUE(file_exists(snap));
+    int rc = sph("run --restart " + snap + " --steps 3 --quiet --out " + d + "/r", &out);
+    EXPECT_TRUE(rc == 0 || rc == 1 || rc == 2) << "rc " << rc << ": " << out;
+}
+
+TEST(Hardening, RestartIntoAFreshDirectory)
+{
+    // io_series_scan of a directory with no snapshot (UBSan: qsort of a NULL array).
+    std::string d = make_temp_dir("fresh"), out;
+    ASSERT_EQ(sph("run " + scene_path("block_in_box.yaml") + " --steps 2 --quiet --out " + d + "/a", &out), 0)
+        << out;
+    EXPECT_EQ(sph("run --restart " + d + "/a/block_in_box_000002.h5 --steps 1 --quiet --out " + d + "/b",
+                  &out),
+              0)
+        << out;
+}
+
+// A small tmpfs fills up: the run stops with the disk's message and exit 1 (no crash in
+// HDF5's clean-up at exit), and the energy log ends with a whole line.
+class DiskFull : public ::testing::Test {
+protected:
+    std::string dir;
+    bool mounted = false;
+    void SetUp() override
+    {
+        dir = make_temp_dir("diskfull");
+        std::string out;
+        mounted = run("mount -t tmpfs -o size=2m tmpfs " + dir, &out) == 0;
+        if (!mounted)
+            GTEST_SKIP() << "cannot mount a tmpfs here (needs root): " << out;
+    }
+    void TearDown() override
+    {
+        if (mounted)
+            run("umount " + dir);
+    }
+};
+
+bool ends_with_whole_line(const std::string &path)
+{
+    std::string t = read_file(path);
+    return !t.empty() && t.back() == '\n';
+}
+
+TEST_F(DiskFull, SnapshotsStopWithTheMessageAndExit1)
+{
+    std::string out;
+    int rc = sph("run " + scene_path("dam_break_2d.yaml") +
+                     " --snapshot-every 1 --steps 100 --quiet --out " + dir + "/o",
+                 &out);
+    EXPECT_EQ(rc, 1) << out;
+    EXPECT_TRUE(contains(out, "No space left on device")) << out;
+    EXPECT_TRUE(contains(out, dir + "/o/dam_break_2d_0")) << "names the file: " << out;
+    EXPECT_TRUE(ends_with_whole_line(dir + "/o/dam_break_2d_energy.csv"));
+}
+
+TEST_F(DiskFull, EnergyLogIsCutBackToItsLastWholeLine)
+{
+    io_energy_log log;
+    sph_error err = {{0}};
+    ASSERT_EQ(io_energy_open(&log, dir.c_str(), "full", 0, 1, &err), SPH_OK) << err.msg;
+    // Fill the rest of the file system, then write rows until one fails.
+    std::string out;
+    run("dd if=/dev/zero of=" + dir + "/filler bs=4k 2>/dev/null", &out);
+    io_energy_row row{};
+    row.time = 1.0 / 3.0;
+    sph_status st = SPH_OK;
+    for (long i = 0; i < 100000 && st == SPH_OK; i++) {
+        row.step = i;
+        st = io_energy_write(&log, &row, &err);
+    }
+    io_energy_close(&log);
+    EXPECT_EQ(st, SPH_ERR_RUNTIME);
+    EXPECT_TRUE(contains(err.msg, "No space left on device")) << err.msg;
+    EXPECT_TRUE(contains(err.msg, "the log ends at its last whole line")) << err.msg;
+    EXPECT_TRUE(ends_with_whole_line(dir + "/full_energy.csv"));
+}
+
+} // namespace
