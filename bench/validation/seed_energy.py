@@ -67,7 +67,10 @@ SWEEP = {
 def run_sph(sph, scene, integ, outdir, sets, threads):
     """Runs one scene; returns (exit code, stderr, energy rows as a numpy structured array)."""
     cmd = [sph, "run", str(REPO / "drivers" / "scenes" / scene), "--out", str(outdir), "--quiet",
-           "--set", "integrator.name=" + integ, "--set", "output.interval=0"]
+           "--set", "integrator.name=" + integ, "--set", "output.interval=0",
+           # Euler's energy gain on the stress scenes is the claim under test (b), not a
+           # failure: the default blow-up checks (speed, step distance) would stop it.
+           "--set", "checks.speed_factor=0", "--set", "checks.step_distance=0"]
     for s in sets:
         cmd += ["--set", s]
     env = dict(os.environ, OMP_NUM_THREADS=str(threads))
