@@ -135,6 +135,8 @@ TEST(Neighbours, OrderIndependentOfInputOrder)
 }
 
 // The density loop of a real simulation against the brute-force sum of the same kernel.
+// The jittered lattices push themselves apart violently: the scenes turn the blow-up
+// checks off.
 void check_density(const char *scene_text)
 {
     sph_sim *sim;
@@ -173,7 +175,8 @@ TEST(Neighbours, DensityLoopMatchesBruteForce3D)
                   "domain: {lo: [0, 0, 0], hi: [0.5, 0.4, 0.4]}\n"
                   "fluid:\n  spacing: 0.04\n  jitter: 0.3\n  blocks:\n"
                   "    - {lo: [0, 0, 0], hi: [0.5, 0.4, 0.24]}\n"
-                  "integrator: {name: euler, dt: 0.0005}\nrun: {end_time: 1}\n");
+                  "integrator: {name: euler, dt: 0.0005}\nrun: {end_time: 1}\n"
+                  "checks: {speed_factor: 0, step_distance: 0}\n");
 }
 
 TEST(Neighbours, DensityLoopMatchesBruteForce2D)
@@ -183,7 +186,8 @@ TEST(Neighbours, DensityLoopMatchesBruteForce2D)
                   "fluid:\n  spacing: 0.02\n  jitter: 0.3\n  blocks:\n"
                   "    - {lo: [0, 0], hi: [1, 0.3]}\n"
                   "kernel: {density: wendland_c2, h_factor: 1.3}\n"
-                  "integrator: {name: euler, dt: 0.0002}\nrun: {end_time: 1}\n");
+                  "integrator: {name: euler, dt: 0.0002}\nrun: {end_time: 1}\n"
+                  "checks: {speed_factor: 0, step_distance: 0}\n");
 }
 
 } // namespace

@@ -22,6 +22,8 @@ std::string cloud_scene(int dim, const char *integrator, int visc)
          "], hi: [0.7, 0.7" + (dim == 3 ? std::string(", 0.7") : "") + "], velocity: [0.3, -0.2" +
          (dim == 3 ? std::string(", 0.1") : "") + "]}\n";
     s += std::string("integrator: {name: ") + integrator + ", dt: 0.0005}\nrun: {end_time: 1}\n";
+    // The jittered cloud flies apart far faster than anything falls: no blow-up checks.
+    s += "checks: {speed_factor: 0, step_distance: 0}\n";
     return s;
 }
 

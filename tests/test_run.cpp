@@ -179,6 +179,10 @@ TEST(EnergyBound, DtStressScene) { check_bound(scene_path("block_in_box_dt_stres
 } // namespace
 
 namespace {
+// The speed and step-distance checks off, for a test of another check that they would
+// otherwise reach first (a particle flung out of the domain is also too fast).
+#define OFF_CHECKS " --set checks.speed_factor=0 --set checks.step_distance=0"
+
 // Each failure detector triggers on a scene built to fail: exit 1, the check named, the
 // particle named, and a last snapshot left for inspection.
 void expect_failure(const std::string &args, const std::string &check, const std::string &stem)
@@ -207,15 +211,32 @@ TEST(FailureDetection, EnergyGrowth)
 
 TEST(FailureDetection, DensityBand)
 {
-    expect_failure(scene_path("block_in_box.yaml") + " --set checks.density_max=50", "density",
+    // The block starts below 1300 kg/m^3 and is squeezed far above 2000 on landing.
+    expect_failure(scene_path("block_in_box.yaml") + " --set checks.density_max=2000", "density",
                    "block_in_box");
+}
+
+TEST(FailureDetection, StartOutsideTheBandIsBadInput)
+{
+    // A start that fails a check is refused before anything is written, naming the key.
+    std::string d = make_temp_dir("fail_start"), out;
+    EXPECT_EQ(run(sph_exe() + " run " + scene_path("block_in_box.yaml") +
+                      " --set checks.density_max=50 --quiet --out " + d + "/o",
+                  &out),
+              2)
+        << out;
+    EXPECT_NE(out.find("--set checks.density_max: the state at the start fails its checks"),
+              std::string::npos)
+        << out;
+    EXPECT_FALSE(file_exists(d + "/o"));
 }
 
 TEST(FailureDetection, LeavesDomain)
 {
     // Without walls and with a huge step, particles fly far out of the domain.
     expect_failure(scene_path("block_in_box.yaml") +
-                       " --set integrator.name=euler --set integrator.dt=0.5 --set walls.box=false",
+                       " --set integrator.name=euler --set integrator.dt=0.5 --set walls.box=false"
+                       " --set output.interval=0.5" OFF_CHECKS,
                    "domain", "block_in_box");
 }
 
@@ -224,7 +245,7 @@ TEST(FailureDetection, LeavesThroughTheOpenTop)
     // An open top lets splashes out, but a particle ten domain heights above it has left.
     expect_failure(scene_path("block_in_box.yaml") +
                        " --set walls.open_top=true --set fluid.blocks.0.velocity=[0,2000]"
-                       " --set integrator.name=euler --set integrator.dt=0.01",
+                       " --set integrator.name=euler --set integrator.dt=0.01" OFF_CHECKS,
                    "domain", "block_in_box");
 }
 
@@ -235,7 +256,8 @@ TEST(FailureDetection, NonFinite)
     std::string d = make_temp_dir("nan_scene");
     std::ofstream(d + "/nan.yaml") << "scene: {name: nan_case, dimension: 2}\n"
                                       "domain: {lo: [0, 0], hi: [1, 1]}\n"
-                                      "walls: {box: false}\nchecks: {domain: false}\n"
+                                      "walls: {box: false}\n"
+                                      "checks: {domain: false, speed_factor: 0, step_distance: 0}\n"
                                       "fluid:\n  spacing: 0.05\n  stiffness: 1e300\n"
                                       "  jitter: 0.3\n"
                                       "  blocks:\n    - {lo: [0.2, 0.2], hi: [0.5, 0.5]}\n"

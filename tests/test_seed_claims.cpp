@@ -56,6 +56,8 @@ std::map<std::string, std::vector<double>> run_scene(const std::string &scene,
     std::string stem = scene.substr(0, scene.rfind('.'));
     int rc = run("OMP_NUM_THREADS=2 " + sph_exe() + " run " + scene_path(scene) + sets +
                      " --set integrator.name=" + integrator +
+                     // Euler's energy gain is the claim under test, not a blow-up to stop.
+                     " --set checks.speed_factor=0 --set checks.step_distance=0"
                      " --set output.interval=0 --quiet --out " + d,
                  &out);
     EXPECT_EQ(rc, 0) << scene << " " << integrator << "\n" << out;

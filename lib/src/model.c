@@ -110,8 +110,7 @@ static double scene_particle_estimate(const scene *sc, int layers, double *emitt
  * allocation). Messages name the key that sets the value (scene_fail_key). */
 static sph_status check_costs(const scene *sc, const scheme_ops *sch, sph_error *err)
 {
-    const char *hkey = sc->h > 0.0 && sc->h != sc->h_factor * sc->spacing ? "kernel.h"
-                                                                          : "fluid.spacing";
+    const char *hkey = scene_h_key(sc);
     kernel_t k[4];
     double support = 0.0;
     if (!scene_kernels(sc, sch, k, &support))

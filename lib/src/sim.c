@@ -193,17 +193,16 @@ static sph_status start_outputs(sph_sim *sim, int restart)
     return SPH_OK;
 }
 
-/* A start that fails the checks is bad input: name the key that sets what failed (the
- * mass when given, else the smoothing length or the spacing it derives from), keeping the
- * check's message. Nothing is written yet. */
-static sph_status refuse_start(sph_sim *sim)
+/* A start that fails the checks is bad input: name the failed check's key, or for values
+ * that are not finite the key that sets them (the mass when given, else the smoothing
+ * length or the spacing it derives from), keeping the check's message. Nothing is written
+ * yet. Under MPI a rank without the failure has no key: it names the mass's. */
+static sph_status refuse_start(sph_sim *sim, const char *check_key)
 {
     char msg[SPH_ERRMSG_LEN];
     snprintf(msg, sizeof msg, "%s", sim->err.msg);
     const scene *sc = &sim->sc;
-    const char *key = sc->mass > 0.0 ? "fluid.mass"
-                      : sc->h != sc->h_factor * sc->spacing ? "kernel.h"
-                                                            : "fluid.spacing";
+    const char *key = check_key ? check_key : sc->mass > 0.0 ? "fluid.mass" : scene_h_key(sc);
     return scene_fail_key(sc, key, &sim->err, "the state at the start fails its checks: %s", msg);
 }
 
@@ -231,8 +230,10 @@ sph_status sph_sim_init(sph_sim *sim, const sph_run_options *options, const char
     if ((st = rates_density_only(sim)) != SPH_OK)
         return st;
     energy_observe(sim);
-    if (!restart_file && (st = comm_agree(energy_check_start(sim), &sim->err)) != SPH_OK)
-        return refuse_start(sim);
+    const char *check_key = NULL;
+    if (!restart_file &&
+        (st = comm_agree(energy_check_start(sim, &check_key), &sim->err)) != SPH_OK)
+        return refuse_start(sim, check_key);
     if (!restart_file) {
         sim->eref.energy0 = sim->energy.kinetic + sim->energy.potential;
         sim->eref.energy_ref = fabs(sim->energy.total);

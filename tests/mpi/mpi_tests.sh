@@ -151,6 +151,7 @@ kernel: {h_factor: 1.5}
 decomposition: {axis: x, balance_interval: 0}
 integrator: {name: euler, dt: 0.01}
 run: {end_time: 0.2}
+checks: {step_distance: 0}  # 13 h per step on purpose
 Y
     run 0 ref fast.yaml --snapshot-every 1 > /dev/null || fail "plain run"
     run 4 p4 fast.yaml --snapshot-every 1 > /dev/null || fail "4 ranks"

@@ -53,6 +53,12 @@ sph_status scene_fail_key(const scene *s, const char *path, sph_error *err, cons
     return fail_at(s, pv && k >= 0 ? &pv->top[k] : NULL, path, err, "%s", what);
 }
 
+const char *scene_h_key(const scene *s)
+{
+    const scene_priv *pv = s->priv;
+    return pv && pv->h_given > 0.0 ? "kernel.h" : "fluid.spacing";
+}
+
 static const char axis_name[3] = {'x', 'y', 'z'};
 
 /* A block or emitter box: lo < hi, inside the domain, on the fluid side of every plane. */

@@ -198,6 +198,8 @@ sph_status scene_fail_key(const scene *s, const char *path, sph_error *err, cons
 #endif
     ;
 void scene_free(scene *s);
+/* The key that sets h: "kernel.h" when given, else "fluid.spacing" (h = h_factor x it). */
+const char *scene_h_key(const scene *s);
 
 /* Limits that keep every value validation accepts affordable (scene/check.c, model.c, read.c
  * check them; README.md lists them). */

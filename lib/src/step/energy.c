@@ -93,8 +93,11 @@ static sph_status particle_failure(sph_sim *sim, size_t i, const char *what)
                    dim == 3 ? v[2] : 0.0, rho);
 }
 
-sph_status energy_check_state(sph_sim *sim)
+/* energy_check_state, naming in *key the check's key (what turns it off or sets its
+ * bound), or NULL for the non-finite check, which has none. */
+static sph_status check_state(sph_sim *sim, const char **key)
 {
+    *key = NULL;
     fields_registry *r = &sim->reg;
     const size_t n = r->n;
     const int dim = sim->sc.dim;
@@ -148,11 +151,14 @@ sph_status energy_check_state(sph_sim *sim)
     if (bad_nan < n)
         return particle_failure(sim, bad_nan, "check non-finite: position or velocity is not "
                                               "finite (blow-up)");
-    if (bad_dom < n)
+    if (bad_dom < n) {
+        *key = "checks.domain";
         return particle_failure(sim, bad_dom, "check domain: left the domain by more than one "
                                               "kernel support");
+    }
     if (bad_v < n) {
         char what[200];
+        *key = "checks.speed_factor";
         snprintf(what, sizeof what, "check speed: faster than %g m/s, %g times the scene's "
                  "expected top speed %g m/s (checks.speed_factor)", vtop, sc->check_speed_factor,
                  sc->expected_speed);
@@ -160,6 +166,7 @@ sph_status energy_check_state(sph_sim *sim)
     }
     if (bad_dx < n) {
         char what[200];
+        *key = "checks.step_distance";
         snprintf(what, sizeof what, "check step distance: faster than %g m/s, so the step "
                  "moved it more than %g h = %g m (checks.step_distance)", vdx,
                  sc->check_step_distance, dmax);
@@ -167,6 +174,7 @@ sph_status energy_check_state(sph_sim *sim)
     }
     if (bad_rho < n) {
         char what[160];
+        *key = rho[bad_rho] < rmin ? "checks.density_min" : "checks.density_max";
         snprintf(what, sizeof what, "check density: outside the band [%g, %g] kg/m^3 "
                  "(checks.density_min/max)", rmin, rmax > 0 ? rmax : INFINITY);
         return particle_failure(sim, bad_rho, what);
@@ -174,8 +182,15 @@ sph_status energy_check_state(sph_sim *sim)
     return SPH_OK;
 }
 
-sph_status energy_check_start(sph_sim *sim)
+sph_status energy_check_state(sph_sim *sim)
 {
+    const char *key;
+    return check_state(sim, &key);
+}
+
+sph_status energy_check_start(sph_sim *sim, const char **key)
+{
+    *key = NULL;
     const size_t n = sim->reg.n;
     const double *m = fields_data(&sim->reg, sim->f.mass);
     const double *rho = fields_data(&sim->reg, sim->f.rho);
@@ -188,7 +203,7 @@ sph_status energy_check_start(sph_sim *sim)
         if (!isfinite(rho[i]))
             return particle_failure(sim, i, "the density at the start is not finite");
     }
-    return energy_check_state(sim);
+    return check_state(sim, key);
 }
 
 /* checks.energy_factor, after the energies of the step are summed. */

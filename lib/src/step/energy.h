@@ -25,8 +25,9 @@ void energy_observe(sph_sim *sim);
 sph_status energy_check_state(sph_sim *sim);
 /* The state a fresh run starts from, before anything is written: masses finite and
  * positive, densities finite, then energy_check_state (a scene whose start fails them is
- * bad input, not a failed run). */
-sph_status energy_check_start(sph_sim *sim);
+ * bad input, not a failed run). *key: the key of the failed check (checks.*), or NULL when
+ * the values themselves are wrong (non-finite). */
+sph_status energy_check_start(sph_sim *sim, const char **key);
 /* checks.energy_factor, after energy_observe. */
 sph_status energy_check_total(sph_sim *sim);
 
