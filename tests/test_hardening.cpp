@@ -52,10 +52,10 @@ TEST(Hardening, OutputIntervalFarBelowTheStepIsRefused)
 TEST(Hardening, AdaptiveRunWithTinyOutputIntervalEnds)
 {
     // Adaptive steps may be far below integrator.dt, so the interval is not refused: the
-    // next output time must still jump past the time instead of stepping 1e9 intervals.
+    // next output time must still jump past the time instead of stepping 1e12 intervals.
     std::string d = make_temp_dir("tinyiv"), out;
     EXPECT_EQ(sph("run " + scene_path("block_in_box.yaml") +
-                      " --set integrator.adaptive=true --set output.interval=1e-12 --steps 3 "
+                      " --set integrator.adaptive=true --set output.interval=1e-15 --steps 3 "
                       "--quiet --out " + d,
                   &out),
               0)
