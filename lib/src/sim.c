@@ -207,6 +207,19 @@ static sph_status start_outputs(sph_sim *sim, int restart)
     return SPH_OK;
 }
 
+/* A start that fails the checks is bad input: name the failed check's key, or for values
+ * that are not finite the key that sets them (the mass when given, else the smoothing
+ * length or the spacing it derives from), keeping the check's message. Nothing is written
+ * yet. Under MPI a rank without the failure has no key: it names the mass's. */
+static sph_status refuse_start(sph_sim *sim, const char *check_key)
+{
+    char msg[SPH_ERRMSG_LEN];
+    snprintf(msg, sizeof msg, "%s", sim->err.msg);
+    const scene *sc = &sim->sc;
+    const char *key = check_key ? check_key : sc->mass > 0.0 ? "fluid.mass" : scene_h_key(sc);
+    return scene_fail_key(sc, key, &sim->err, "the state at the start fails its checks: %s", msg);
+}
+
 sph_status sph_sim_init(sph_sim *sim, const sph_run_options *options, const char *restart_file)
 {
     if (!sim->scene_loaded)
@@ -231,6 +244,10 @@ sph_status sph_sim_init(sph_sim *sim, const sph_run_options *options, const char
     if ((st = rates_density_only(sim)) != SPH_OK)
         return st;
     energy_observe(sim);
+    const char *check_key = NULL;
+    if (!restart_file &&
+        (st = comm_agree(energy_check_start(sim, &check_key), &sim->err)) != SPH_OK)
+        return refuse_start(sim, check_key);
     if (!restart_file) {
         sim->eref.energy0 = sim->energy.kinetic + sim->energy.potential;
         sim->eref.energy_ref = fabs(sim->energy.total);
@@ -253,8 +270,9 @@ static int length_reached(const sph_sim *sim)
         return sim->clock.step - sim->clock.first_step >= sim->out.opt.steps;
     if (sim->sc.max_steps > 0 && sim->clock.step >= sim->sc.max_steps)
         return 1;
-    /* Half a step of tolerance so round-off in the accumulated time cannot add a step. */
-    return sim->clock.time >= sim->sc.t_end - 0.5 * sim->clock.dt;
+    /* A tolerance so round-off in the accumulated time cannot add a step; a real remainder
+     * is a last step shortened to end at run.end_time (integrator_step). */
+    return sim->clock.time >= sim->sc.t_end - SIM_TIME_TOL * sim->clock.dt;
 }
 
 int sph_sim_done(const sph_sim *sim)
