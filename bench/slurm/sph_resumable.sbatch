@@ -28,6 +28,14 @@
 
 set -uo pipefail
 
+# ---- the build's modules (a typical Lmod/Spack site; docs/CLUSTER.md): the same as at build
+# time. MODULES="" skips this.
+MODULES=${MODULES-"gcc openmpi hdf5 gsl libyaml"}
+if [[ -n "$MODULES" ]] && command -v module >/dev/null 2>&1; then
+    # shellcheck disable=SC2086
+    module load $MODULES || { echo "module load $MODULES failed" >&2; exit 1; }
+fi
+
 # ---- parameters (environment overrides) --------------------------------------------------
 SPH_ROOT=${SPH_ROOT:-${SLURM_SUBMIT_DIR:-$PWD}}
 SPH=${SPH:-$SPH_ROOT/build/drivers/sph}
