@@ -5,6 +5,7 @@ option(SPH_WITH_OPENMP "Parallel loops with OpenMP" ON)
 option(SPH_WITH_MPI "MPI slab decomposition (ON when MPI is found)" ON)
 option(SPH_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SPH_BUILD_BENCH "Build the benchmarks in bench/" ON)
+option(SPH_BUILD_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; instruments everything)" OFF)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -18,6 +19,18 @@ endif()
 # count; forbidding FMA contraction also keeps results independent of how a loop was
 # vectorised or split.
 set(SPH_C_FLAGS -Wall -Wextra -Wno-unused-parameter -ffp-contract=off)
+
+# The fuzz build (tests/fuzz/run_fuzz.sh configures it in its own tree): every object,
+# the library's too, carries libFuzzer's coverage hooks, ASan and UBSan (UB aborts, so it
+# is a finding); the targets alone link libFuzzer's main.
+if(SPH_BUILD_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SPH_BUILD_FUZZ needs clang: -DCMAKE_C_COMPILER=clang")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(GNUInstallDirs)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
@@ -48,6 +61,10 @@ if(SPH_BUILD_TESTS)
 endif()
 if(SPH_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(SPH_BUILD_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()
 
 include(CMakePackageConfigHelpers)

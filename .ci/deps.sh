@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages libsph needs to build, test and view its outputs.
 # Installs only what is missing; needs root (or sudo) when something is missing.
+# clang and its runtime (libclang-rt-14-dev: libFuzzer) build the fuzz targets (tests/fuzz).
 #
 # MPICH (libmpich-dev, libhdf5-mpich-dev) is installed next to Open MPI for the test that
 # builds against it (mpi.mpich_*), selected explicitly there: Open MPI stays the system's
@@ -12,7 +13,8 @@ pkgs=(build-essential cmake ninja-build pkg-config
       libopenmpi-dev openmpi-bin
       libmpich-dev mpich libhdf5-mpich-dev
       paraview python3-paraview xvfb xauth
-      python3-numpy python3-h5py python3-matplotlib)
+      python3-numpy python3-h5py python3-matplotlib
+      clang libclang-rt-14-dev)
 missing=()
 for p in "${pkgs[@]}"; do
   # The status captured first: `| grep -q` under pipefail fails when grep closes the pipe

@@ -1,0 +1,13 @@
+# libFuzzer targets (SPH_BUILD_FUZZ=ON with clang; tests/fuzz/run_fuzz.sh runs them). The
+# library objects are instrumented by the top-level CMakeLists (fuzzer-no-link, ASan,
+# UBSan); the targets link libFuzzer's main.
+foreach(target fuzz_scene fuzz_snapshot)
+  add_executable(${target} ${target}.c)
+  target_link_libraries(${target} PRIVATE sph_static)
+  target_compile_options(${target} PRIVATE ${SPH_C_FLAGS} -fsanitize=fuzzer)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+endforeach()
+# A short run of each target on its seed corpus (20 s each).
+add_test(NAME fuzz.smoke
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh 20 --build-dir ${PROJECT_BINARY_DIR})
+set_tests_properties(fuzz.smoke PROPERTIES TIMEOUT 600 LABELS fuzz)
