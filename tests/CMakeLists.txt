@@ -20,6 +20,8 @@ add_test(NAME install.downstream_find_package
           ${CMAKE_CURRENT_SOURCE_DIR}/downstream ${CMAKE_CURRENT_BINARY_DIR}/downstream_work)
 set_tests_properties(install.downstream_find_package PROPERTIES TIMEOUT 300)
 include(${CMAKE_CURRENT_SOURCE_DIR}/mpi_tests.cmake)
+# The library and its suites under ASan and UBSan (a second tree).
+include(${CMAKE_CURRENT_SOURCE_DIR}/sanitize/sanitize_tests.cmake)
 # Golden state hashes of every shipped scene, serial, 2 threads and 3 ranks.
 include(${CMAKE_CURRENT_SOURCE_DIR}/golden/golden_tests.cmake)
 # Batch jobs: stopping, resuming, checkpoints, the output directory (real processes).

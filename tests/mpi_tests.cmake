@@ -7,7 +7,7 @@ if(SPH_HAVE_MPI)
   # here once (a fixture), as a user would with -DSPH_WITH_MPI=OFF.
   set(SPH_NOMPI_DIR ${CMAKE_CURRENT_BINARY_DIR}/nompi_build)
   add_test(NAME mpi.build_without_mpi
-    COMMAND bash -c "cmake -S ${PROJECT_SOURCE_DIR} -B ${SPH_NOMPI_DIR} -G Ninja -DCMAKE_BUILD_TYPE=Release -DSPH_WITH_MPI=OFF -DSPH_BUILD_TESTS=ON -DSPH_BUILD_BENCH=OFF > ${SPH_NOMPI_DIR}.log 2>&1 && cmake --build ${SPH_NOMPI_DIR} >> ${SPH_NOMPI_DIR}.log 2>&1 && libs=$(ldd ${SPH_NOMPI_DIR}/lib/libsph.so) && ! grep -q libmpi <<< \"$libs\"")
+    COMMAND bash -c "cmake -S ${PROJECT_SOURCE_DIR} -B ${SPH_NOMPI_DIR} -G Ninja -DCMAKE_BUILD_TYPE=Release -DSPH_WITH_MPI=OFF -DSPH_BUILD_TESTS=ON -DSPH_BUILD_BENCH=OFF -DSPH_SANITIZE_TESTS=OFF > ${SPH_NOMPI_DIR}.log 2>&1 && cmake --build ${SPH_NOMPI_DIR} >> ${SPH_NOMPI_DIR}.log 2>&1 && libs=$(ldd ${SPH_NOMPI_DIR}/lib/libsph.so) && ! grep -q libmpi <<< \"$libs\"")
   # (ldd's output is captured before grep: `ldd | grep -q` can fail with SIGPIPE.)
   set_tests_properties(mpi.build_without_mpi PROPERTIES FIXTURES_SETUP nompi TIMEOUT 900 LABELS mpi)
   # The build without MPI passes its own suite (the same tests, less the multi-rank ones).
