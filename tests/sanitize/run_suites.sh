@@ -13,7 +13,7 @@ export OMP_NUM_THREADS=${OMP_NUM_THREADS:-2}
 status=0
 cd "$build/tests" || exit 1
 for exe in ./test_*; do
-  [ -x "$exe" ] || continue
+  [ -f "$exe" ] && [ -x "$exe" ] || continue
   start=$(date +%s)
   if "$exe" --gtest_brief=1 > "$exe.sanitize.log" 2>&1; then
     echo "$(basename "$exe"): ok ($(( $(date +%s) - start )) s)"

@@ -107,7 +107,8 @@ sph_status io_rundir_claim(const char *dir, const char *name, int overwrite, sph
     sph_status st = SPH_OK;
     if (used && !overwrite) {
         /* The other files by name, then the snapshots as a count and their range. */
-        qsort(l.v, (size_t)l.count, sizeof *l.v, by_name); /* a message that reads the same */
+        if (l.count > 0) /* a message that reads the same; qsort takes no NULL */
+            qsort(l.v, (size_t)l.count, sizeof *l.v, by_name);
         strbuf b = STRBUF_INIT;
         int nsnap = 0, first = -1, last = -1;
         for (int i = 0; i < l.count; i++) {
@@ -199,7 +200,8 @@ sph_status io_rundir_latest(const char *dir, const char *name, char *path, size_
         order[i][0] = l.step[i];
         order[i][1] = i;
     }
-    qsort(order, (size_t)l.count, sizeof *order, by_step_desc);
+    if (l.count > 0) /* qsort takes no NULL, not even for 0 elements */
+        qsort(order, (size_t)l.count, sizeof *order, by_step_desc);
     st = SPH_ERR_INPUT;
     for (int k = 0; k < l.count && st != SPH_OK; k++) {
         const char *file = l.v[order[k][1]];

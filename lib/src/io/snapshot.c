@@ -788,9 +788,10 @@ static sph_status check_ids(const char *path, const int64_t *id, size_t n, size_
     int64_t *s = n ? malloc(n * sizeof *s) : NULL;
     if (n && !s)
         return err_set(err, SPH_ERR_RUNTIME, "out of memory checking %s", path);
-    if (n)
+    if (n) { /* qsort and memcpy take no NULL, not even for 0 elements */
         memcpy(s, id, n * sizeof *s);
-    qsort(s, n, sizeof *s, cmp_i64);
+        qsort(s, n, sizeof *s, cmp_i64);
+    }
     sph_status st = SPH_OK;
     for (size_t i = 1; i < n && st == SPH_OK; i++) {
         if (s[i] != s[i - 1])

@@ -271,7 +271,8 @@ sph_status io_series_scan(io_series *s, const char *dir, const char *name, long 
     closedir(dp);
     if (st != SPH_OK)
         return st;
-    qsort(s->e, (size_t)s->count, sizeof *s->e, entry_cmp);
+    if (s->count > 0) /* qsort takes no NULL, not even for 0 elements */
+        qsort(s->e, (size_t)s->count, sizeof *s->e, entry_cmp);
     if (s->count > 0 && (s->dim == 0 || s->nfields == 0)) {
         char path[IO_PATH_MAX];
         if (io_join_path(path, sizeof path, dir, s->e[0].file))
