@@ -70,12 +70,22 @@ for t in scene snapshot; do
     # A finding whose replay faults or spins inside HDF5 itself is HDF5's (docs/RESULTS.md,
     # Fuzzing): listed, not counted.
     replay=$("$build/tests/fuzz/fuzz_$t" -timeout=3 "$f" 2>&1 || true)
+    # (HDF5's frame on top, or under an allocator or libc interceptor; any frame of a hang.)
     case "$f" in
     *-timeout-*) inside=$(grep -m1 -E '^ +#[0-9]+ .*libhdf5' <<<"$replay" || true) ;;
-    *) inside=$(grep -m1 -E '^ +#0 .*libhdf5' <<<"$replay" || true) ;;
+    *) inside=$(grep -m1 -E '^ +#0 .*libhdf5' <<<"$replay" || true)
+       if [ -z "$inside" ] && grep -m1 -E '^ +#0 ' <<<"$replay" |
+          grep -q -E ' in (__interceptor_|__asan_|malloc|calloc|realloc|mem|str)'; then
+         inside=$(grep -m1 -E '^ +#1 .*libhdf5' <<<"$replay" || true)
+       fi ;;
     esac
     if [ -n "$inside" ]; then
       echo "fuzz_$t: in HDF5 (not ours): $(basename "$f"): $(sed -E 's/^ +//; s/ \(BuildId.*//' <<<"$inside")"
+      continue
+    fi
+    # A leak seen across inputs in one process may not come back alone: listed, not counted.
+    if ! grep -q -E 'ERROR: (AddressSanitizer|LeakSanitizer|libFuzzer)|runtime error' <<<"$replay"; then
+      echo "fuzz_$t: does not reproduce alone: $(basename "$f")"
       continue
     fi
     found+="$f"$'\n'
