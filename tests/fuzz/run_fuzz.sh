@@ -58,7 +58,8 @@ for t in scene snapshot; do
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -n 1)
   [ -n "$runs" ] || runs=$(grep -oE '^#[0-9]+' <<<"$last" | tr -d '#' || true)
-  [ -n "$rate" ] || rate=$(grep -oE 'exec/s: [0-9]+' <<<"$last" | awk '{print $2}' || true)
+  # (fork mode prints no final stats: the rate over the whole run)
+  [ -n "$rate" ] || { [ -n "$runs" ] && rate=$(( runs / secs )); } || true
   cov=$(grep -oE 'cov: [0-9]+' <<<"$last" | awk '{print $2}' || true)
   ft=$(grep -oE 'ft: [0-9]+' <<<"$last" | awk '{print $2}' || true)
   corp=$(grep -oE 'corp: [0-9]+(/[0-9]+[a-zA-Z]*)?' <<<"$last" | awk '{print $2}' || true)
@@ -70,14 +71,13 @@ for t in scene snapshot; do
     # A finding whose replay faults or spins inside HDF5 itself is HDF5's (docs/RESULTS.md,
     # Fuzzing): listed, not counted.
     replay=$("$build/tests/fuzz/fuzz_$t" -timeout=3 "$f" 2>&1 || true)
-    # (HDF5's frame on top, or under an allocator or libc interceptor; any frame of a hang.)
+    # (HDF5's frame on top, or under the allocator or libc's memory functions; any frame of a
+    # hang.)
     case "$f" in
     *-timeout-*) inside=$(grep -m1 -E '^ +#[0-9]+ .*libhdf5' <<<"$replay" || true) ;;
-    *) inside=$(grep -m1 -E '^ +#0 .*libhdf5' <<<"$replay" || true)
-       if [ -z "$inside" ] && grep -m1 -E '^ +#0 ' <<<"$replay" |
-          grep -q -E ' in (__interceptor_|__asan_|malloc|calloc|realloc|mem|str)'; then
-         inside=$(grep -m1 -E '^ +#1 .*libhdf5' <<<"$replay" || true)
-       fi ;;
+    *) inside=$(grep -E '^ +#[0-9]+ ' <<<"$replay" |
+                grep -v -E ' in (__interceptor_|__asan_|__memcpy|__memmove|malloc|calloc|realloc|mem|str)' |
+                head -n 1 | grep -E 'libhdf5' || true) ;;
     esac
     if [ -n "$inside" ]; then
       echo "fuzz_$t: in HDF5 (not ours): $(basename "$f"): $(sed -E 's/^ +//; s/ \(BuildId.*//' <<<"$inside")"
