@@ -17,7 +17,9 @@ static char path[64];
 static int write_input(const uint8_t *data, size_t size)
 {
     if (!path[0]) {
-        snprintf(path, sizeof path, "/tmp/sph_fuzz_snapshot_%ld.h5", (long)getpid());
+        /* In the working directory (run_fuzz.sh's, which removes what a crashed process
+         * leaves) */
+        snprintf(path, sizeof path, "sph_fuzz_snapshot_%ld.h5", (long)getpid());
     }
     FILE *fp = fopen(path, "wb");
     if (!fp)

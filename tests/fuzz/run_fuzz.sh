@@ -70,13 +70,15 @@ for t in scene snapshot; do
     [ -e "$f" ] || continue
     # A finding whose replay faults or spins inside HDF5 itself is HDF5's (docs/RESULTS.md,
     # Fuzzing): listed, not counted.
-    replay=$("$build/tests/fuzz/fuzz_$t" -timeout=3 "$f" 2>&1 || true)
+    # (-malloc_limit_mb: an out-of-memory replayed shows the allocation's stack)
+    replay=$(cd "$work" && "$build/tests/fuzz/fuzz_$t" -timeout=3 -malloc_limit_mb=1024 "$f" 2>&1 ||
+             true)
     # (HDF5's frame on top, or under the allocator or libc's memory functions; any frame of a
     # hang.)
     case "$f" in
     *-timeout-*) inside=$(grep -m1 -E '^ +#[0-9]+ .*libhdf5' <<<"$replay" || true) ;;
     *) inside=$(grep -E '^ +#[0-9]+ ' <<<"$replay" |
-                grep -v -E ' in (__interceptor_|__asan_|__memcpy|__memmove|malloc|calloc|realloc|mem|str)' |
+                grep -v -E ' in (__interceptor_|__asan|__sanitizer|fuzzer::|operator new|__memcpy|__memmove|malloc|calloc|realloc|mem|str)' |
                 head -n 1 | grep -E 'libhdf5' || true) ;;
     esac
     if [ -n "$inside" ]; then
@@ -99,4 +101,5 @@ for t in scene snapshot; do
     echo "fuzz_$t: no findings"
   fi
 done
+rm -f "$work"/sph_fuzz_snapshot_*.h5 # the inputs of crashed processes
 exit $status
