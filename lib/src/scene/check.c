@@ -122,10 +122,11 @@ static sph_status check_box(const scene *s, const scene_priv *pv, const list_def
 /* ------------------------------------------------------------------------------------ */
 /* Checks and derived values of every scheme                                              */
 
-/* scheme.sound_speed when not given: 10 x the expected top speed, the free-fall speed from
- * the highest fluid or the fastest initial velocity. Derived for every scheme (the dump
- * shows it), used by the schemes that have a sound speed. */
-static void derive_sound_speed(scene *s, const scene_priv *pv)
+/* The scene's expected top speed (the speed check's reference) and, when not given,
+ * scheme.sound_speed: 10 x the free-fall speed from the highest fluid or the fastest initial
+ * velocity. Derived for every scheme (the dump shows it), used by the schemes that have a
+ * sound speed. */
+static void derive_speeds(scene *s, const scene_priv *pv)
 {
     double g2 = 0.0, vmax = 0.0, hmax = 0.0;
     for (int a = 0; a < s->dim; a++)
@@ -163,17 +164,15 @@ static void derive_sound_speed(scene *s, const scene_priv *pv)
     s->sound_speed = 10.0 * (vff > vmax ? vff : vmax);
 }
 
-/* checks.density_min/max when not given: for wcsph a band around rho_0 that no stable run
- * leaves (the Tait EOS at 2 rho_0 is 2^7 B: the run has blown up). The lower bound only for
- * the integrated density: a summed density is short of neighbours at the free surface. The
- * graphics scheme's densities (rest density 0, pure repulsion) have no such band. */
+/* checks.density_min/max when not given: the scheme's band, beside the keys (keys.c). */
 static void derive_checks(scene *s, const scene_priv *pv)
 {
-    const int wc = s->scheme == SCHEME_WCSPH && s->rest_density > 0.0;
+    double lo, hi;
+    keys_default_density_band(s, &lo, &hi);
     if (pv->top[find_top("checks.density_min")].src == SRC_DEFAULT)
-        s->check_density_min = wc && s->density == DENSITY_CONTINUITY ? 0.5 * s->rest_density : 0.0;
+        s->check_density_min = lo;
     if (pv->top[find_top("checks.density_max")].src == SRC_DEFAULT)
-        s->check_density_max = wc ? 2.0 * s->rest_density : 0.0;
+        s->check_density_max = hi;
 }
 
 /* The limits on what drives the cost of a run and that one scene alone can check: h against
@@ -330,7 +329,7 @@ sph_status scene_finalize(scene *s, sph_error *err)
     derive_lengths(s, pv);
     if ((st = check_obstacles_have_particles(s, pv, err)))
         return st;
-    derive_sound_speed(s, pv);
+    derive_speeds(s, pv);
     derive_checks(s, pv);
     s->alpha_clamp_tol = 1e-9;
     return check_limits(s, pv, err);

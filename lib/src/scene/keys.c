@@ -373,6 +373,17 @@ _Static_assert(sizeof top_keys / sizeof top_keys[0] == N_TOP, "keys.h: N_TOP");
  * both defaults give a similar number of neighbours. */
 double keys_default_h_factor(scene_scheme scheme) { return scheme == SCHEME_WCSPH ? 1.3 : 2.0; }
 
+/* checks.density_min/max's defaults (0 = off): for wcsph a band around rho_0 that no stable
+ * run leaves (the Tait EOS at 2 rho_0 is 2^7 B: the run has blown up), the lower bound only
+ * for the integrated density (a summed one is short of neighbours at the free surface); the
+ * graphics scheme's densities (rest density 0, pure repulsion) have no such band. */
+void keys_default_density_band(const scene *s, double *lo, double *hi)
+{
+    const int wc = s->scheme == SCHEME_WCSPH && s->rest_density > 0.0;
+    *lo = wc && s->density == DENSITY_CONTINUITY ? 0.5 * s->rest_density : 0.0;
+    *hi = wc ? 2.0 * s->rest_density : 0.0;
+}
+
 int find_top(const char *path)
 {
     for (int i = 0; i < N_TOP; i++)

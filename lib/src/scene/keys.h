@@ -120,6 +120,7 @@ typedef struct scene_priv {
 
 int find_top(const char *path);         /* index into top_keys, or -1 */
 double keys_default_h_factor(scene_scheme scheme);
+void keys_default_density_band(const scene *s, double *lo, double *hi);
 int find_section(const char *name);     /* index into sections, or -1 */
 int section_of(const char *path);       /* section of "section.key", or -1 */
 int find_item_key(const list_def *L, const char *name); /* index into L->keys, or -1 */

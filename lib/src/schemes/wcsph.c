@@ -126,10 +126,9 @@ static void wcsph_eos(sph_sim *sim)
     }
 }
 
+/* Run by step/rates only with Adami walls (model.adami). */
 static void wcsph_wall_pressure(sph_sim *sim)
 {
-    if (!sim->model.adami)
-        return;
     const fields_registry *r = &sim->reg;
     wcsph_wall_ctx c = {fields_data(r, sim->f.pos), fields_data(r, sim->f.wall),
                         fields_data(r, sim->f.rho), fields_data(r, sim->f.p),
