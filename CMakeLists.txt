@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-project(libsph VERSION 0.2.0 LANGUAGES C CXX)
+project(libsph VERSION 0.3.0 LANGUAGES C CXX)
 
 option(SPH_WITH_OPENMP "Parallel loops with OpenMP" ON)
 option(SPH_WITH_MPI "MPI slab decomposition (ON when MPI is found)" ON)

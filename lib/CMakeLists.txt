@@ -23,6 +23,14 @@ target_link_libraries(sph_objects PRIVATE sph::hdf5)
 if(SPH_HDF5_PARALLEL)
   target_compile_definitions(sph_objects PRIVATE SPH_HDF5_PARALLEL=1)
 endif()
+# xxHash (the snapshot seal, io/digest.c) is used header-only (XXH_INLINE_ALL): its header
+# is needed to build, no library to link. Debian: libxxhash-dev; elsewhere point
+# XXHASH_INCLUDE_DIR at a directory holding xxhash.h (0.8 or newer).
+find_path(XXHASH_INCLUDE_DIR xxhash.h)
+if(NOT XXHASH_INCLUDE_DIR)
+  message(FATAL_ERROR "xxhash.h not found (Debian: libxxhash-dev; or -DXXHASH_INCLUDE_DIR=DIR)")
+endif()
+target_include_directories(sph_objects PRIVATE ${XXHASH_INCLUDE_DIR})
 target_link_libraries(sph_objects PUBLIC PkgConfig::YAML GSL::gsl)
 set(SPH_PRIVATE_LIBS sph::hdf5 GSL::gsl PkgConfig::YAML m)
 if(SPH_WITH_OPENMP)

@@ -301,7 +301,7 @@ TEST(IoSnapshot, WrongComponentsOrTypeIsAShapeOrTypeMismatch)
     }
 }
 
-TEST(IoSnapshot, UnreadableFileNamesTheHdf5CallAndFile)
+TEST(IoSnapshot, AFileWithoutASealIsRefusedNamingIt)
 {
     std::string dir = make_temp_dir("io_unreadable");
     std::string path = dir + "/not_a_snapshot.h5";
@@ -311,7 +311,8 @@ TEST(IoSnapshot, UnreadableFileNamesTheHdf5CallAndFile)
     char *strings = nullptr;
     sph_error err = {{0}};
     EXPECT_EQ(io_read_snapshot(path.c_str(), &rd.r, &got, &strings, &err), SPH_ERR_INPUT);
-    EXPECT_NE(std::string(err.msg).find("HDF5 H5Fopen failed on " + path), std::string::npos)
+    EXPECT_NE(std::string(err.msg).find(path + ": no libsph seal in its first 512 bytes"),
+              std::string::npos)
         << err.msg;
 }
 

@@ -1,8 +1,10 @@
-// verify: restarts refuse corrupt or foreign snapshots. A bit flipped in any dataset's data
-// (Fletcher32), every range check of io_read_snapshot / checkpoint_restore on crafted files
-// (tests/verify/craft.py writes them with h5py), a scene file whose physics differ from the
-// snapshot's, and `sph info --verify`. Multi-rank cases (3 ranks writing, restart reading
-// per rank) are in tests/mpi/mpi_tests.sh (mpi.verify, mpi.restart).
+// verify: restarts refuse corrupt or foreign snapshots. A byte changed anywhere in a file
+// (its seal: the whole-file digest in the user block, checked before HDF5 opens it), a bit
+// flipped in any dataset's data behind a recomputed seal (Fletcher32), every range check of
+// io_read_snapshot / checkpoint_restore on crafted files (tests/verify/craft.py writes them
+// with h5py and reseals them with its own implementation of the seal), a scene file whose
+// physics differ from the snapshot's, and `sph info --verify`. Multi-rank cases (3 ranks
+// writing, restart reading per rank) are in tests/mpi/mpi_tests.sh (mpi.verify, mpi.restart).
 #include <gtest/gtest.h>
 
 #include <string>
@@ -81,15 +83,29 @@ TEST_F(Verify, EverySnapshotOfASerialRunPasses)
     EXPECT_EQ(n, 3); // steps 0, 10, 20
 }
 
-TEST_F(Verify, ABitFlipInEveryDatasetIsRefusedNamingTheDataset)
+TEST_F(Verify, TheSealEqualsAnIndependentImplementations)
+{
+    // craft.py's own XXH3 seal of the unchanged file (python3-xxhash) must equal libsph's,
+    // byte for byte: the format in digest.h is what is written.
+    const std::string f = craft("reseal");
+    ASSERT_FALSE(f.empty());
+    EXPECT_EQ(run("cmp -s " + f + " " + snap), 0);
+}
+
+TEST_F(Verify, ABitFlipInEveryDatasetIsRefusedByTheSealAndBehindItByTheChecksum)
 {
     const std::vector<std::string> names = {"alpha", "density", "id", "index",
                                             "mass", "position", "pressure", "velocity"};
     for (const std::string &name : names) {
         SCOPED_TRACE(name);
-        const std::string f = craft("flip:" + name);
+        std::string f = craft("flip:" + name), msg;
         ASSERT_FALSE(f.empty());
-        std::string msg;
+        EXPECT_EQ(verify(f, &msg), SPH_ERR_INPUT);
+        EXPECT_NE(msg.find(f + ": the file's digest "), std::string::npos) << msg;
+        EXPECT_NE(msg.find("(the file is damaged)"), std::string::npos) << msg;
+        // The same flip in a file whose seal was recomputed: the chunk's Fletcher32 holds.
+        f = craft("flip_resealed:" + name);
+        ASSERT_FALSE(f.empty());
         EXPECT_EQ(verify(f, &msg), SPH_ERR_INPUT);
         EXPECT_NE(msg.find(f + ": dataset /particles/" + name + ": checksum mismatch"),
                   std::string::npos)
@@ -98,7 +114,37 @@ TEST_F(Verify, ABitFlipInEveryDatasetIsRefusedNamingTheDataset)
     // A restart reads the RESTART datasets: a flip in one of them stops it with exit 2.
     std::string out;
     EXPECT_EQ(restart(craft("flip:position"), "", &out), 2);
+    EXPECT_NE(out.find("the file's digest"), std::string::npos) << out;
+    EXPECT_EQ(restart(craft("flip_resealed:position"), "", &out), 2);
     EXPECT_NE(out.find("dataset /particles/position: checksum mismatch"), std::string::npos) << out;
+}
+
+TEST_F(Verify, AByteChangedAnywhereIsRefusedBeforeHdf5OpensTheFile)
+{
+    // Offsets spread over the whole file: the seal itself, HDF5's superblock and object
+    // headers, the attribute heap and the chunks. Each is refused by the seal (its header
+    // hash, or the body's digest), so HDF5 never parses damaged metadata.
+    const char *fractions[] = {"0.001", "0.02", "0.05", "0.1", "0.15", "0.2", "0.3", "0.4",
+                               "0.5", "0.6", "0.7", "0.8", "0.9", "0.95", "0.999"};
+    for (const char *fr : fractions) {
+        SCOPED_TRACE(fr);
+        const std::string f = craft(std::string("byte:") + fr);
+        ASSERT_FALSE(f.empty());
+        std::string msg, out;
+        EXPECT_EQ(verify(f, &msg), SPH_ERR_INPUT);
+        EXPECT_TRUE(msg.find(f + ": the file's digest") != std::string::npos ||
+                    msg.find(f + ": seal: ") != std::string::npos ||
+                    msg.find(f + ": no libsph seal") != std::string::npos)
+            << msg;
+        EXPECT_EQ(run(sph_exe() + " info " + f, &out), 2) << out;
+    }
+    const std::string cut = craft("truncate");
+    ASSERT_FALSE(cut.empty());
+    std::string msg, out;
+    EXPECT_EQ(verify(cut, &msg), SPH_ERR_INPUT);
+    EXPECT_NE(msg.find("its seal says"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("(truncated or appended to)"), std::string::npos) << msg;
+    EXPECT_EQ(restart(cut, "", &out), 2) << out;
 }
 
 struct RangeCase {
@@ -186,13 +232,15 @@ TEST_F(Verify, InfoVerifyExitCodes)
     EXPECT_EQ(run(sph_exe() + " info " + snap + " --verify", &out), 0) << out;
     EXPECT_NE(out.find("verified: checksums and ranges OK"), std::string::npos) << out;
     EXPECT_NE(out.find("particles: 400"), std::string::npos) << out; // the header too
-    const std::string bad = craft("flip:mass");
+    EXPECT_NE(out.find("seal: verified ("), std::string::npos) << out;
+    const std::string bad = craft("flip_resealed:mass");
     ASSERT_FALSE(bad.empty());
     EXPECT_EQ(run(sph_exe() + " info --verify " + bad, &out), 2) << out;
     EXPECT_NE(out.find("dataset /particles/mass: checksum mismatch"), std::string::npos) << out;
     EXPECT_EQ(out.find("verified:"), std::string::npos) << out;
-    // Without --verify only the header is read.
+    // Without --verify the seal is checked but the datasets are not read.
     EXPECT_EQ(run(sph_exe() + " info " + bad, &out), 0) << out;
+    EXPECT_EQ(run(sph_exe() + " info " + craft("flip:mass"), &out), 2) << out;
     EXPECT_EQ(run(sph_exe() + " info " + dir + "/none.h5 --verify", &out), 2) << out;
     EXPECT_EQ(run(sph_exe() + " info " + snap + " --verfy", &out), 2) << out;
 }

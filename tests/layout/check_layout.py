@@ -25,7 +25,7 @@ LAYERS = [
     (1, "physics/kernels"),
     (2, "scene/"),
     (2, "io/files"), (2, "io/snapshot"), (2, "io/xdmf"), (2, "io/energy_log"), (2, "io/h5util"),
-    (2, "io/rundir"),
+    (2, "io/rundir"), (2, "io/digest"),
     (3, "state"),
     (4, "physics/"),            # neighbour passes over the state
     (5, "schemes/"),

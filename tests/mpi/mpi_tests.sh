@@ -196,8 +196,9 @@ restart)
     echo "restart: 2 ranks -> 3 ranks and -> 1 rank, and 1 -> 4 ranks with empty ranks, continue bit-identically"
     ;;
 verify)
-    # Every snapshot 3 ranks write together (Fletcher32 chunks, collective) verifies; a
-    # restart on 3 ranks, each reading only its own rows, refuses a flipped file, a bad value
+    # Every snapshot 3 ranks write together (Fletcher32 chunks, collective; the seal hashed
+    # by the 3 ranks together) verifies and its seal equals craft.py's own; a restart on 3
+    # ranks, each reading only its own rows, refuses a flipped file, a bad value
     # in the last rank's rows and a foreign scene, with exit 2 and one message, and restarts a
     # good file as the uninterrupted run continues.
     s="$scenes/block_in_box.yaml"
@@ -213,8 +214,12 @@ verify)
         [ "$rc" = 2 ] || { cat "err_$1" >&2; fail "restart from $1: exit $rc, 2 expected"; }
         [ "$(grep -c -- "$2" "err_$1")" = 1 ] || { cat "err_$1" >&2; fail "restart from $1: not one '$2'"; }
     }
+    craft same.h5 reseal # the seal the 3 ranks made together, recomputed independently
+    cmp -s same.h5 p3/block_in_box_000010.h5 || fail "the 3-rank seal differs from craft.py's"
     craft flip.h5 flip:velocity
-    refused flip.h5 "dataset /particles/velocity: checksum mismatch"
+    refused flip.h5 "the file's digest"
+    craft flipr.h5 flip_resealed:velocity
+    refused flipr.h5 "dataset /particles/velocity: checksum mismatch"
     craft last.h5 mass_last_negative
     n=$(/usr/bin/python3 -c "import h5py; print(int(h5py.File('last.h5')['/'].attrs['particle_count']) - 1)")
     refused last.h5 "dataset /particles/mass: row $n holds -1"
@@ -222,7 +227,7 @@ verify)
     refused good.h5 "first differing key scene.name" "$scenes/dam_break_2d.yaml"
     run 3 q3 --restart p3/block_in_box_000010.h5 --steps 10 --snapshot-every 10 > /dev/null || fail "restart on 3"
     same_h5 p3/block_in_box_000020.h5 q3/block_in_box_000020.h5
-    echo "verify: 3-rank snapshots verify; 3-rank restarts refuse a flip, a bad last row, a foreign scene"
+    echo "verify: 3-rank snapshots verify, their seals match an independent one; 3-rank restarts refuse a flip, a bad last row, a foreign scene"
     ;;
 parallel_snapshot)
     # Snapshots written collectively by 3 ranks (parallel HDF5, one hyperslab a rank) equal

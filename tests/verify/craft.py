@@ -3,15 +3,46 @@
 
     craft.py SRC DST CASE
 
-CASE is one of the names in CASES below (an attribute or a dataset value made out of
-range, with the datasets' checksums kept valid: h5py recomputes Fletcher32 on write), or
-flip:NAME, which flips one bit in the middle of the first chunk of /particles/NAME on disk
-(the checksum no longer matches). Prints nothing; exits 1 on a bad CASE."""
+CASE is one of
+- the names in CASES below: an attribute or a dataset value made out of range, the datasets'
+  checksums kept valid (h5py recomputes Fletcher32 on write) and the file resealed (a file as
+  a faulty writer would make it: the range checks behind the seal must catch it);
+- flip:NAME: one bit flipped in the middle of the first chunk of /particles/NAME on disk,
+  the seal left alone (the whole-file digest no longer matches);
+- flip_resealed:NAME: the same flip, then the file resealed (Fletcher32 must catch it);
+- byte:FRACTION: the byte at FRACTION (0..1) of the file's length inverted, seal left alone;
+- truncate: the last 100 bytes cut off;
+- reseal: nothing changed, the seal recomputed (it must equal the one libsph wrote).
+Resealing is this script's own implementation of the seal (lib/src/io/digest.h: XXH3-64 of
+4 MiB blocks after the 512-byte user block, the block hashes hashed again), with Debian's
+python3-xxhash. Prints nothing; exits 1 on a bad CASE."""
 import shutil
+import struct
 import sys
 
 import h5py
 import numpy as np
+import xxhash
+
+USERBLOCK = 512
+BLOCK = 4 << 20
+
+
+def reseal(path):
+    with open(path, "rb") as fh:
+        data = fh.read()
+    head = data[:USERBLOCK].rstrip(b"\0").decode().splitlines()
+    fields = dict(line.split(" ", 1) for line in head[1:])
+    body = data[USERBLOCK:]
+    hashes = b"".join(struct.pack("<Q", xxhash.xxh3_64_intdigest(body[i:i + BLOCK]))
+                      for i in range(0, len(body), BLOCK))
+    digest = xxhash.xxh3_64_intdigest(hashes)
+    text = "%s\nsize %d\ndigest xxh3-64/%d %016x\n" % (head[0], len(data), BLOCK, digest)
+    for key in ("step", "time", "particle_count", "checkpoint"):
+        text += "%s %s\n" % (key, fields[key])
+    text += "header %016x\n" % xxhash.xxh3_64_intdigest(text.encode())
+    with open(path, "r+b") as fh:
+        fh.write(text.encode().ljust(USERBLOCK, b"\0"))
 
 
 def set_attr(name, value):
@@ -87,9 +118,26 @@ def main():
     shutil.copy(src, dst)
     if case.startswith("flip:"):
         flip(dst, case[5:])
+    elif case.startswith("flip_resealed:"):
+        flip(dst, case[14:])
+        reseal(dst)
+    elif case.startswith("byte:"):
+        with open(dst, "r+b") as fh:
+            size = fh.seek(0, 2)
+            off = min(size - 1, int(float(case[5:]) * size))
+            fh.seek(off)
+            b = fh.read(1)
+            fh.seek(off)
+            fh.write(bytes([b[0] ^ 0xFF]))
+    elif case == "reseal":
+        reseal(dst)
+    elif case == "truncate":
+        with open(dst, "r+b") as fh:
+            fh.truncate(fh.seek(0, 2) - 100)
     elif case in CASES:
         with h5py.File(dst, "r+") as f:
             CASES[case](f)
+        reseal(dst)
     else:
         print("unknown case " + case, file=sys.stderr)
         sys.exit(1)

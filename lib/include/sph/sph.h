@@ -19,9 +19,9 @@ extern "C" {
 #endif
 
 #define SPH_VERSION_MAJOR 0
-#define SPH_VERSION_MINOR 2
+#define SPH_VERSION_MINOR 3
 #define SPH_VERSION_PATCH 0
-#define SPH_VERSION_STRING "0.2.0"
+#define SPH_VERSION_STRING "0.3.0"
 
 typedef enum sph_status {
     SPH_OK = 0,
@@ -61,7 +61,9 @@ sph_status sph_sim_load_scene_file(sph_sim *sim, const char *path);
 sph_status sph_sim_load_scene_text(sph_sim *sim, const char *text, const char *name);
 sph_status sph_sim_load_default_scene(sph_sim *sim);
 sph_status sph_sim_set(sph_sim *sim, const char *key, const char *value);
-/* The scene a snapshot was written with (its resolved text), for restarts without a file. */
+/* The scene a snapshot was written with (its resolved text), for restarts without a file.
+ * Collective under MPI (every rank calls it with the same path: the ranks check the file's
+ * digest together). */
 sph_status sph_sim_load_scene_from_snapshot(sph_sim *sim, const char *path);
 
 /* The resolved scene as YAML, each key commented with "file" or "default". The returned

@@ -10,6 +10,7 @@
 #include "base/comm.h"
 #include "particles/cells.h"
 #include "particles/decomp.h"
+#include "io/digest.h"
 #include "io/files.h"
 #include "io/rundir.h"
 #include "integrators/integrator.h"
@@ -380,7 +381,7 @@ static sph_status restart_rows(sph_sim *sim, const char *path, int64_t *first, i
             fields_add(&probe, "id", "1", FIELD_I64, 1, FIELD_RESTART) < 0)
             st = err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory (restart)");
         else
-            st = io_read_snapshot(path, &probe, m, &strings, &sim->err);
+            st = io_read_snapshot_rows(path, &probe, m, &strings, 0, -1, &sim->err);
         if (st == SPH_OK) {
             const double *x = fields_data(&probe, 0);
             int ascending = 1, prev = 0;
@@ -432,7 +433,12 @@ sph_status checkpoint_restore(sph_sim *sim, const char *path)
      * refused before any particle is read. */
     fields_registry none;
     fields_init(&none);
-    sph_status st = io_read_snapshot(path, &none, m, &strings, &sim->err);
+    /* The whole file's digest first, hashed by all ranks together (each reads 1/P of it):
+     * every later read trusts the bytes. */
+    io_seal seal;
+    sph_status st = io_digest_check_all(path, &seal, &sim->err);
+    if (st == SPH_OK)
+        st = io_read_snapshot_rows(path, &none, m, &strings, 0, -1, &sim->err);
     fields_free(&none);
     if (st == SPH_OK && m->dim != sim->sc.dim)
         st = err_set(&sim->err, SPH_ERR_INPUT, "%s: snapshot is %dD, scene is %dD", path, m->dim,
@@ -506,7 +512,10 @@ sph_status checkpoint_scene_text(const char *path, char **text, sph_error *err)
     if (!m)
         return err_set(err, SPH_ERR_RUNTIME, "out of memory (restart)");
     fields_init(&empty);
-    sph_status st = io_read_snapshot(path, &empty, m, &strings, err);
+    io_seal seal; /* collective: every rank calls this with the same path */
+    sph_status st = io_digest_check_all(path, &seal, err);
+    if (st == SPH_OK)
+        st = io_read_snapshot_rows(path, &empty, m, &strings, 0, -1, err);
     if (st == SPH_OK && (!m->scene_text || !*m->scene_text))
         st = err_set(err, SPH_ERR_INPUT, "%s: snapshot holds no scene text", path);
     if (st == SPH_OK && !(*text = str_dup(m->scene_text)))

@@ -46,9 +46,12 @@ sph_status checkpoint_write_as(sph_sim *sim, int is_checkpoint);
 sph_status checkpoint_log_line(sph_sim *sim);
 /* 1 when a snapshot is due after this step (--snapshot-every, or output.interval). */
 int checkpoint_due(sph_sim *sim);
-/* The state of a snapshot into the initialised fields and counters. */
+/* The state of a snapshot into the initialised fields and counters: the whole file's digest
+ * is checked first by all ranks together (each hashes 1/P of it), then each rank reads its
+ * rows. */
 sph_status checkpoint_restore(sph_sim *sim, const char *path);
-/* The scene text a snapshot stores, malloc'ed into *text (the caller frees it). */
+/* The scene text a snapshot stores, malloc'ed into *text (the caller frees it). Collective:
+ * the file's digest is checked by all ranks together. */
 sph_status checkpoint_scene_text(const char *path, char **text, sph_error *err);
 
 #ifdef __cplusplus

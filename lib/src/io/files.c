@@ -98,13 +98,21 @@ sph_status io_commit_tmp(const char *tmp, const char *path, sph_error *err)
 
 sph_status io_write_bytes_atomic(const char *path, const void *data, size_t len, sph_error *err)
 {
+    return io_write_parts_atomic(path, NULL, 0, data, len, err);
+}
+
+sph_status io_write_parts_atomic(const char *path, const void *head, size_t head_len,
+                                 const void *data, size_t len, sph_error *err)
+{
     char tmp[IO_PATH_MAX + 8];
     if (!io_tmp_name(tmp, sizeof tmp, path))
         return err_set(err, SPH_ERR_INPUT, "path too long: %s", path);
     FILE *fp = fopen(tmp, "w");
     if (!fp)
         return err_set(err, SPH_ERR_RUNTIME, "cannot create %s: %s", tmp, strerror(errno));
-    int bad = fwrite(data, 1, len, fp) != len || fflush(fp) != 0 || fsync(fileno(fp)) != 0;
+    int bad = (head_len && fwrite(head, 1, head_len, fp) != head_len) ||
+              fwrite(data, 1, len, fp) != len ||
+              fflush(fp) != 0 || fsync(fileno(fp)) != 0;
     int e = errno;
     if (fclose(fp) != 0 && !bad) {
         bad = 1;

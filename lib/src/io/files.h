@@ -40,6 +40,9 @@ sph_status io_commit_tmp(const char *tmp, const char *path, sph_error *err);
 /* `len` bytes written to a temporary name, synced and renamed to path (a serial snapshot's
  * image); on failure the temporary is removed and path left alone. */
 sph_status io_write_bytes_atomic(const char *path, const void *data, size_t len, sph_error *err);
+/* The same with `head_len` bytes of head before the data (head may be NULL when 0). */
+sph_status io_write_parts_atomic(const char *path, const void *head, size_t head_len,
+                                 const void *data, size_t len, sph_error *err);
 /* Write a text file atomically (temp + rename): used for <name>_used.yaml. */
 sph_status io_write_text_atomic(const char *path, const char *text, sph_error *err);
 

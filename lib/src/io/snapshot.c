@@ -10,6 +10,7 @@
 
 #include "base/comm.h"
 #include "base/strbuf.h"
+#include "io/digest.h"
 #include "io/files.h"
 #include "io/h5util.h"
 
@@ -438,8 +439,20 @@ static sph_status write_snapshot_file(const char *tmp, const fields_registry *r,
     h5_handles h = {-1, -1, -1, -1};
     sph_status st = SPH_OK;
 
-    if ((h.f = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, fapl)) < 0)
-        return h5_fail(err, SPH_ERR_RUNTIME, "H5Fcreate", tmp, NULL);
+    /* The first IO_USERBLOCK bytes are left to the seal (digest.h). */
+    hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
+    if (fcpl < 0 || H5Pset_userblock(fcpl, IO_USERBLOCK) < 0) {
+        st = h5_fail(err, SPH_ERR_RUNTIME, "H5Pset_userblock", tmp, NULL);
+        if (fcpl >= 0)
+            H5Pclose(fcpl);
+        return st;
+    }
+    h.f = H5Fcreate(tmp, H5F_ACC_TRUNC, fcpl, fapl);
+    if (h.f < 0)
+        st = h5_fail(err, SPH_ERR_RUNTIME, "H5Fcreate", tmp, NULL);
+    H5Pclose(fcpl);
+    if (h.f < 0)
+        return st;
     if ((h.g = H5Gcreate2(h.f, "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)) < 0) {
         st = h5_fail(err, SPH_ERR_RUNTIME, "H5Gcreate2", tmp, "group /particles");
         goto fail;
@@ -566,6 +579,14 @@ static sph_status make_index(size_t n, size_t first, int64_t **out, const char *
     return SPH_OK;
 }
 
+/* The seal of a snapshot of m with `total` rows (size and digest filled in later). */
+static io_seal seal_of(const io_meta *m, int64_t total)
+{
+    const io_attr *cp = io_meta_get(m, "checkpoint");
+    io_seal s = {0, 0, m->step, m->time, total, cp && cp->is_int == IO_ATTR_INT && cp->l[0] == 1};
+    return s;
+}
+
 sph_status io_write_snapshot(const char *dir, const char *name, const fields_registry *r,
                              const io_meta *m, char *path_out, sph_error *err)
 {
@@ -593,8 +614,15 @@ sph_status io_write_snapshot(const char *dir, const char *name, const fields_reg
         H5Pclose(fapl);
     io_h5_quiet_end(&q);
     free(index);
-    if (st == SPH_OK)
-        st = io_write_bytes_atomic(path, image.data, (size_t)image.len, err);
+    if (st == SPH_OK) {
+        /* The image is the file after its user block: the seal is made from it in memory. */
+        io_seal seal = seal_of(m, (int64_t)r->n);
+        unsigned char ub[IO_USERBLOCK];
+        seal.size = IO_USERBLOCK + (uint64_t)image.len;
+        seal.digest = io_digest_memory(image.data, (size_t)image.len);
+        io_seal_format(&seal, ub);
+        st = io_write_parts_atomic(path, ub, sizeof ub, image.data, (size_t)image.len, err);
+    }
     free(image.data);
     if (st != SPH_OK)
         return st;
@@ -642,8 +670,13 @@ sph_status io_write_snapshot_parallel(const char *dir, const char *name,
         H5Pclose(fapl);
     io_h5_quiet_end(&q);
     free(index);
-    /* Every rank has closed the file (H5Fclose is collective): rank 0 alone commits it. */
+    /* Every rank has closed the file (H5Fclose is collective): the ranks hash it together,
+     * rank 0 writes the seal and alone commits it. */
     st = comm_agree(st, err);
+    if (attempted && st == SPH_OK) {
+        io_seal seal = seal_of(m, total);
+        st = io_digest_seal_all(tmp, &seal, err);
+    }
     if (attempted && comm_rank() == 0) {
         if (st != SPH_OK)
             remove(tmp);
@@ -1060,14 +1093,26 @@ done:
 /* Opens the file (read-only, default driver) and reads it as read_snapshot_file; on failure
  * r holds no rows and m no strings. */
 static sph_status read_snapshot(const char *path, fields_registry *r, io_meta *m,
-                                char **strings, int64_t first, int64_t count, sph_error *err)
+                                char **strings, int64_t first, int64_t count, int checked,
+                                sph_error *err)
 {
     *strings = NULL;
     memset(m, 0, sizeof *m);
     m->scene_name = m->scene_text = "";
+    /* The seal first: HDF5 opens only a file whose bytes are the ones written. */
+    io_seal seal;
+    int sealed = 1;
+    sph_status st = checked ? io_seal_read(path, &seal, &sealed, err)
+                            : io_digest_check(path, &seal, err);
+    if (st == SPH_OK && !sealed)
+        st = err_set(err, SPH_ERR_INPUT, "%s: no libsph seal in its first %d bytes", path,
+                     IO_USERBLOCK);
+    if (st != SPH_OK) {
+        fields_resize(r, 0);
+        return st;
+    }
     io_h5_quiet q;
     io_h5_quiet_begin(&q);
-    sph_status st;
     hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
     if (f < 0) {
         st = h5_fail(err, SPH_ERR_INPUT, "H5Fopen", path, NULL);
@@ -1076,6 +1121,10 @@ static sph_status read_snapshot(const char *path, fields_registry *r, io_meta *m
         H5Fclose(f);
     }
     io_h5_quiet_end(&q);
+    if (st == SPH_OK && (seal.step != m->step || seal.time != m->time))
+        st = err_set(err, SPH_ERR_INPUT, "%s: the seal says step %ld at t = %.17g, the "
+                     "attributes step %ld at t = %.17g", path, seal.step, seal.time, m->step,
+                     m->time);
     if (st != SPH_OK) {
         free(*strings);
         *strings = NULL;
@@ -1088,13 +1137,13 @@ static sph_status read_snapshot(const char *path, fields_registry *r, io_meta *m
 sph_status io_read_snapshot(const char *path, fields_registry *r, io_meta *m, char **strings,
                             sph_error *err)
 {
-    return read_snapshot(path, r, m, strings, 0, -1, err);
+    return read_snapshot(path, r, m, strings, 0, -1, 0, err);
 }
 
 sph_status io_read_snapshot_rows(const char *path, fields_registry *r, io_meta *m,
                                  char **strings, int64_t first, int64_t count, sph_error *err)
 {
-    return read_snapshot(path, r, m, strings, first, count, err);
+    return read_snapshot(path, r, m, strings, first, count, 1, err);
 }
 
 static herr_t info_dataset(hid_t g, const char *name, const H5L_info_t *li, void *data)
@@ -1133,9 +1182,17 @@ static herr_t info_dataset(hid_t g, const char *name, const H5L_info_t *li, void
 sph_status io_snapshot_info(const char *path, char **out, sph_error *err)
 {
     *out = NULL;
+    /* A sealed file is checked whole before HDF5 sees it; an unsealed one (any HDF5 file)
+     * is described as it is, and said to be unsealed. */
+    io_seal seal;
+    int sealed = 0;
+    sph_status st = io_seal_read(path, &seal, &sealed, err);
+    if (st == SPH_OK && sealed)
+        st = io_digest_check(path, &seal, err);
+    if (st != SPH_OK)
+        return st;
     io_h5_quiet q;
     io_h5_quiet_begin(&q);
-    sph_status st = SPH_OK;
     hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT), g = -1;
     strbuf b = STRBUF_INIT;
     if (f < 0) {
@@ -1161,6 +1218,11 @@ sph_status io_snapshot_info(const char *path, char **out, sph_error *err)
               "file: %s\nscene: %s\nversion: %s\nstep: %" PRId64 "\ntime: %s s\ndt: %s s\n"
               "particles: %" PRId64 "\ndimension: %" PRId64 "\n",
               path, name ? name : "?", version ? version : "?", step, tbuf, dbuf, count, dim);
+    if (sealed)
+        sb_printf(&b, "seal: verified (%" PRIu64 " bytes, xxh3-64 %016" PRIx64 ")\n", seal.size,
+                  seal.digest);
+    else
+        sb_printf(&b, "seal: none (not a libsph >= 0.3 snapshot: its bytes are not checked)\n");
     free(name);
     free(version);
 
@@ -1250,6 +1312,9 @@ sph_status io_snapshot_verify(const char *path, sph_error *err)
     fields_registry r;
     fields_init(&r);
     verify_ctx v = {&r, path, err, SPH_OK};
+    io_seal seal;
+    if ((v.st = io_digest_check(path, &seal, err)) != SPH_OK)
+        return v.st;
     io_h5_quiet q;
     io_h5_quiet_begin(&q);
     hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT), g = -1;
@@ -1273,7 +1338,7 @@ sph_status io_snapshot_verify(const char *path, sph_error *err)
         v.st = err_set(err, SPH_ERR_RUNTIME, "out of memory verifying %s", path);
     char *strings = NULL;
     if (v.st == SPH_OK)
-        v.st = io_read_snapshot(path, &r, m, &strings, err);
+        v.st = read_snapshot(path, &r, m, &strings, 0, -1, 1, err); /* the seal is checked */
     if (v.st == SPH_OK && !io_meta_get(m, "next_id"))
         v.st = err_set(err, SPH_ERR_INPUT, "%s: attribute next_id missing", path);
     free(strings);

@@ -7,6 +7,9 @@
  *   /particles/index (0..N-1, int64) for XDMF connectivity, and root attributes: time, step,
  *   dt, dimension, scene_name, scene_text, scene_hash (FNV-1a 64 of scene_text, 16 hex
  *   digits), version, particle_count, and every io_attr the caller passes (restart state).
+ * - Every file is sealed (digest.h): a 512-byte user block holds the XXH3 digest of the
+ *   rest, and no reader lets HDF5 open a file whose seal or digest disagrees, so damaged
+ *   metadata never reaches HDF5's parser (which is not hardened against it).
  * - Every non-empty particle dataset is chunked by whole rows and carries HDF5's Fletcher32
  *   checksum, which HDF5 verifies on every read of a chunk (ParaView and h5py read it as
  *   any dataset). Attributes are not checksummed: the reader range-checks every one it
@@ -108,7 +111,8 @@ sph_status io_write_snapshot_parallel(const char *dir, const char *name,
  * dimension, particle_count, version and scene_hash are required. Every other numeric root
  * attribute with 1..16 values goes into m->attrs, and every other string attribute shorter
  * than 64 bytes as IO_ATTR_STRING. Checked, each failure SPH_ERR_INPUT naming the file and
- * what failed: the checksum of every chunk read; particle_count >= 0; time finite >= 0;
+ * what failed: the seal and the whole file's digest (before HDF5 opens it), the seal's step
+ * and time against the attributes; the checksum of every chunk read; particle_count >= 0; time finite >= 0;
  * step >= 0; dt finite > 0; dimension 2 or 3; the version (same major, not a newer minor);
  * scene_hash; every numeric io_attr finite, and next_id, energy_quantum, smoothing_length,
  * kernel_support > 0; in the rows read, position, velocity, velocity_half, mass, density
@@ -120,15 +124,19 @@ sph_status io_read_snapshot(const char *path, fields_registry *r, io_meta *m, ch
 
 /* As io_read_snapshot, but only rows [first, first + count) of every RESTART dataset go
  * into r (count < 0: to the last row); the checks of rows concern those rows (ids unique
- * among them); messages name rows by their number in the file. */
+ * among them); messages name rows by their number in the file. The caller has checked the
+ * file's digest (io_digest_check_all): only the seal itself is read again here. */
 sph_status io_read_snapshot_rows(const char *path, fields_registry *r, io_meta *m,
                                  char **strings, int64_t first, int64_t count, sph_error *err);
 
 /* Text header of a snapshot for `sph info`: time, step, particles, dimension, scene name,
- * version, datasets with shapes and units. malloc'ed into *out. */
+ * version, the seal, datasets with shapes and units. malloc'ed into *out. A sealed file is
+ * checked whole first (a damaged one is SPH_ERR_INPUT); an unsealed HDF5 file is described
+ * and said to be unsealed. */
 sph_status io_snapshot_info(const char *path, char **out, sph_error *err);
 
-/* Whether a snapshot can be trusted for a restart, without a scene: every dataset under
+/* Whether a snapshot can be trusted for a restart, without a scene: its seal and digest,
+ * then every dataset under
  * /particles is read whole (so every chunk's checksum is verified) and held to the checks
  * of io_read_snapshot as if a restart needed it; /particles/id and next_id must exist.
  * SPH_OK, or SPH_ERR_INPUT naming the file and what is wrong. */

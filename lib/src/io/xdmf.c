@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "base/strbuf.h"
+#include "io/digest.h"
 #include "io/files.h"
 #include "io/h5util.h"
 
@@ -49,6 +50,10 @@ static herr_t list_field(hid_t g, const char *name, const H5L_info_t *li, void *
 /* Fill s->dim and/or s->field_* from a snapshot; 1 on success. */
 static int series_describe_from(io_series *s, const char *path)
 {
+    io_seal seal;
+    sph_error why;
+    if (io_digest_check(path, &seal, &why) != SPH_OK) /* HDF5 opens only whole files */
+        return 0;
     io_h5_quiet q;
     io_h5_quiet_begin(&q);
     int ok = 0;
@@ -232,8 +237,6 @@ sph_status io_series_scan(io_series *s, const char *dir, const char *name, long 
         return err_set(err, SPH_ERR_INPUT, "cannot list %s: %s", d, strerror(errno));
     s->count = 0;
     sph_status st = SPH_OK;
-    io_h5_quiet q;
-    io_h5_quiet_begin(&q);
     struct dirent *de;
     while ((de = readdir(dp))) {
         long step = io_snapshot_step(de->d_name, name, NULL);
@@ -242,19 +245,17 @@ sph_status io_series_scan(io_series *s, const char *dir, const char *name, long 
         char path[IO_PATH_MAX];
         if (!io_join_path(path, sizeof path, dir, de->d_name))
             continue;
-        hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
-        if (f < 0)
+        /* Time, count and kind come from the seal (its own hash checked): no HDF5 open of
+         * every file of the series, and a file without a sound seal is left out. */
+        io_seal seal;
+        int sealed = 0;
+        sph_error why;
+        if (io_seal_read(path, &seal, &sealed, &why) != SPH_OK || !sealed ||
+            seal.step != step)
             continue;
-        double time = 0;
-        int64_t count = -1;
-        int64_t checkpoint = 0;
-        int ok = io_h5_get_num_attr(f, "time", H5T_NATIVE_DOUBLE, &time) &&
-                 io_h5_get_num_attr(f, "particle_count", H5T_NATIVE_INT64, &count) && count >= 0;
-        if (ok && !io_h5_get_num_attr(f, "checkpoint", H5T_NATIVE_INT64, &checkpoint))
-            checkpoint = 0; /* a scheduled snapshot has no such attribute */
-        H5Fclose(f);
-        if (!ok)
-            continue;
+        const double time = seal.time;
+        const int64_t count = seal.particle_count;
+        const int checkpoint = seal.checkpoint;
         if (!series_reserve(s, s->count + 1)) {
             st = err_set(err, SPH_ERR_RUNTIME, "out of memory scanning %s", d);
             break;
@@ -267,7 +268,6 @@ sph_status io_series_scan(io_series *s, const char *dir, const char *name, long 
         e->checkpoint = checkpoint == 1;
         snprintf(e->file, sizeof e->file, "%s", de->d_name);
     }
-    io_h5_quiet_end(&q);
     closedir(dp);
     if (st != SPH_OK)
         return st;

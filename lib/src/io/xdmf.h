@@ -8,6 +8,9 @@
  * - The XDMF text is generated from the io_series only (no reading back or patching of a
  *   previous xdmf), with relative paths, so a directory of outputs can be moved as a whole.
  * - The file is written under "<final>.tmp" and renamed (io_write_text_atomic, files.h).
+ * - A series scan reads each snapshot's seal (digest.h: time, particle count, kind) and no
+ *   HDF5; a file without a sound seal is not part of the series. HDF5 opens a snapshot only
+ *   to list its fields, after its whole digest is checked.
  * - No exit, no abort, no global mutable state; HDF5's error printing is silenced while a
  *   snapshot is read for the series. */
 #ifndef SPH_IO_XDMF_H
@@ -54,10 +57,10 @@ sph_status io_series_add(io_series *s, const char *dir, const char *name, double
 void io_series_free(io_series *s);
 /* Rebuild a series from the snapshots <dir>/<name>_*.h5 with step <= max_step (on restart,
  * so the continued run's xdmf lists earlier snapshots too). Missing files are skipped.
- * Only names <name>_<6 or more digits>.h5 count; unreadable ones are skipped; entries are
+ * Only names <name>_<6 or more digits>.h5 with a sound seal count (others are skipped); entries are
  * sorted by step; the xdmf itself is rewritten by the next io_series_add. dim and the field
- * list are filled from the first snapshot when zero (as in io_series_add). A file with the
- * root attribute checkpoint = 1 is marked as a checkpoint. */
+ * list are filled from the first snapshot when zero (as in io_series_add). A file whose
+ * seal says checkpoint 1 is marked as a checkpoint. */
 sph_status io_series_scan(io_series *s, const char *dir, const char *name, long max_step,
                           sph_error *err);
 /* Keep the newest `keep` checkpoint entries: the older ones leave the series, the xdmf is
