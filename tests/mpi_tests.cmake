@@ -16,7 +16,7 @@ if(SPH_HAVE_MPI)
   set_tests_properties(mpi.without_mpi_suite PROPERTIES FIXTURES_REQUIRED nompi TIMEOUT 1200 LABELS mpi)
   foreach(case equivalence_2d equivalence_3d equivalence_bounded equivalence_rk4_emitter
                equivalence_adaptive_leapfrog equivalence_wcsph equivalence_wcsph_dynamic_rk4 halo migration balance restart failure
-               parallel_snapshot verify)
+               parallel_snapshot verify disk_full)
     set(extra "")
     if(case MATCHES "^equivalence")
       set(extra ${SPH_NOMPI_DIR}/drivers/sph)
@@ -24,7 +24,7 @@ if(SPH_HAVE_MPI)
     add_test(NAME mpi.${case}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_tests.sh ${case} $<TARGET_FILE:sph_driver>
               ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi_work/${case} ${extra})
-    set_tests_properties(mpi.${case} PROPERTIES TIMEOUT 900 LABELS mpi)
+    set_tests_properties(mpi.${case} PROPERTIES TIMEOUT 900 LABELS mpi SKIP_RETURN_CODE 77)
     if(case MATCHES "^equivalence")
       set_tests_properties(mpi.${case} PROPERTIES FIXTURES_REQUIRED nompi)
     endif()

@@ -7,6 +7,12 @@ foreach(target fuzz_scene fuzz_snapshot)
   target_compile_options(${target} PRIVATE ${SPH_C_FLAGS} -fsanitize=fuzzer)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
+# The same reader behind a valid seal (forged files: HDF5's parser and the range checks).
+add_executable(fuzz_snapshot_sealed fuzz_snapshot.c)
+target_compile_definitions(fuzz_snapshot_sealed PRIVATE FUZZ_SEALED=1)
+target_link_libraries(fuzz_snapshot_sealed PRIVATE sph_static)
+target_compile_options(fuzz_snapshot_sealed PRIVATE ${SPH_C_FLAGS} -fsanitize=fuzzer)
+target_link_options(fuzz_snapshot_sealed PRIVATE -fsanitize=fuzzer)
 # A short run of each target on its seed corpus (20 s each).
 add_test(NAME fuzz.smoke
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh 20 --build-dir ${PROJECT_BINARY_DIR})

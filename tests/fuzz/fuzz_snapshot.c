@@ -2,13 +2,19 @@
  * restart checks (io_snapshot_verify) and read as a 2D restart would read it
  * (io_read_snapshot into a registry of the fields every run restores). Garbage must give
  * SPH_ERR_INPUT, never a crash, a leak or a hang. Built with -DSPH_BUILD_FUZZ=ON
- * (tests/fuzz/run_fuzz.sh). */
+ * (tests/fuzz/run_fuzz.sh).
+ *
+ * Built twice. fuzz_snapshot takes the bytes as the whole file: a damaged file as a restart
+ * meets it, refused by its seal before HDF5 sees it. fuzz_snapshot_sealed
+ * (FUZZ_SEALED) takes them as the file after its user block and seals them with a valid
+ * digest first: a forged file, which reaches HDF5's parser and the range checks behind it. */
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
+#include "io/digest.h"
 #include "io/snapshot.h"
 #include "particles/fields.h"
 
@@ -24,7 +30,14 @@ static int write_input(const uint8_t *data, size_t size)
     FILE *fp = fopen(path, "wb");
     if (!fp)
         return -1;
-    int ok = fwrite(data, 1, size, fp) == size;
+    int ok = 1;
+#ifdef FUZZ_SEALED
+    io_seal seal = {IO_USERBLOCK + (uint64_t)size, io_digest_memory(data, size), 0, 0.0, 0, 0};
+    unsigned char ub[IO_USERBLOCK];
+    io_seal_format(&seal, ub);
+    ok = fwrite(ub, 1, sizeof ub, fp) == sizeof ub;
+#endif
+    ok = ok && fwrite(data, 1, size, fp) == size;
     return fclose(fp) == 0 && ok ? 0 : -1;
 }
 

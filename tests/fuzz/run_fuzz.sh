@@ -2,7 +2,8 @@
 # Runs the libFuzzer targets: tests/fuzz/run_fuzz.sh SECONDS [--build-dir DIR]
 # Without --build-dir: configures and builds the fuzz tree build-fuzz/ (clang,
 # -DSPH_BUILD_FUZZ=ON, serial, no MPI) next to the sources. Seeds the corpora (the shipped
-# and the malformed scenes; the snapshots of two short 2D runs), runs both targets at once
+# and the malformed scenes; the snapshots of two short 2D runs, whole for fuzz_snapshot and
+# after their user block for fuzz_snapshot_sealed), runs the three targets at once
 # for SECONDS each (-max_total_time, -rss_limit_mb), prints executions, exec/s, coverage
 # (cov: and ft:) and findings (crash-*, leak-*, timeout-*, oom-* files) and exits 1 on any
 # finding. The corpora and findings stay in BUILD/fuzz_work/.
@@ -19,10 +20,10 @@ else
     -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DSPH_BUILD_FUZZ=ON \
     -DSPH_WITH_MPI=OFF -DSPH_WITH_OPENMP=OFF -DSPH_BUILD_TESTS=OFF -DSPH_BUILD_BENCH=OFF >/dev/null
 fi
-cmake --build "$build" -j2 --target fuzz_scene fuzz_snapshot sph_driver >/dev/null
+cmake --build "$build" -j2 --target fuzz_scene fuzz_snapshot fuzz_snapshot_sealed sph_driver >/dev/null
 work=$build/fuzz_work
-mkdir -p "$work/seeds_scene" "$work/seeds_snapshot" "$work/corpus_scene" "$work/corpus_snapshot" \
-  "$work/findings"
+mkdir -p "$work/seeds_scene" "$work/seeds_snapshot" "$work/seeds_snapshot_sealed" \
+  "$work/corpus_scene" "$work/corpus_snapshot" "$work/corpus_snapshot_sealed" "$work/findings"
 cp "$src"/drivers/scenes/*.yaml "$src"/tests/bad_scenes/*.yaml "$work/seeds_scene/"
 if [ -z "$(ls "$work/seeds_snapshot")" ]; then
   # Small snapshots: a coarse block_in_box with each integrator family's restart state.
@@ -33,7 +34,11 @@ if [ -z "$(ls "$work/seeds_snapshot")" ]; then
     ASAN_OPTIONS=detect_leaks=0 "$build/drivers/sph" run "$src/drivers/scenes/block_in_box.yaml" \
       --out "$work/run_$name" --steps 2 --snapshot-every 1 --quiet \
       --set fluid.spacing=0.15 --set fluid.mass=28.125 ${run#*|} >/dev/null
-    for f in "$work/run_$name"/*.h5; do cp "$f" "$work/seeds_snapshot/${name}_$(basename "$f")"; done
+    for f in "$work/run_$name"/*.h5; do
+      cp "$f" "$work/seeds_snapshot/${name}_$(basename "$f")"
+      # the sealed target's input is the file after its 512-byte user block
+      tail -c +513 "$f" > "$work/seeds_snapshot_sealed/${name}_$(basename "$f")"
+    done
   done
 fi
 # The snapshot target in fork mode, going on after a crash, a timeout or an out-of-memory:
@@ -42,9 +47,9 @@ fi
 rm -f "$work/findings/"*
 # A huge allocation fails (NULL) as it would outside ASan: the code under test handles it.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-allocator_may_return_null=1}
-for t in scene snapshot; do
+for t in scene snapshot snapshot_sealed; do
   extra=""
-  [ "$t" = snapshot ] && extra="-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1"
+  [ "$t" != scene ] && extra="-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1"
   # shellcheck disable=SC2086
   ( cd "$work" && "$build/tests/fuzz/fuzz_$t" -max_total_time="$secs" -rss_limit_mb=2048 \
       -timeout=10 -print_final_stats=1 -artifact_prefix="$work/findings/$t-" $extra \
@@ -52,7 +57,7 @@ for t in scene snapshot; do
 done
 wait || true
 status=0
-for t in scene snapshot; do
+for t in scene snapshot snapshot_sealed; do
   log=$work/fuzz_$t.log
   last=$(grep -E '^#[0-9]+' "$log" | tail -n 1 || true)
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)

@@ -223,11 +223,13 @@ verify)
     craft last.h5 mass_last_negative
     n=$(/usr/bin/python3 -c "import h5py; print(int(h5py.File('last.h5')['/'].attrs['particle_count']) - 1)")
     refused last.h5 "dataset /particles/mass: row $n holds -1"
+    craft dup.h5 id_duplicate_far # rows 0 and N-1: read by different ranks
+    refused dup.h5 "dataset /particles/id: rows 0 and $n both hold"
     cp p3/block_in_box_000010.h5 good.h5
     refused good.h5 "first differing key scene.name" "$scenes/dam_break_2d.yaml"
     run 3 q3 --restart p3/block_in_box_000010.h5 --steps 10 --snapshot-every 10 > /dev/null || fail "restart on 3"
     same_h5 p3/block_in_box_000020.h5 q3/block_in_box_000020.h5
-    echo "verify: 3-rank snapshots verify, their seals match an independent one; 3-rank restarts refuse a flip, a bad last row, a foreign scene"
+    echo "verify: 3-rank snapshots verify, their seals match an independent one; 3-rank restarts refuse a flip, a bad last row, an id twice in two ranks' shares, a foreign scene"
     ;;
 parallel_snapshot)
     # Snapshots written collectively by 3 ranks (parallel HDF5, one hyperslab a rank) equal
@@ -290,6 +292,29 @@ Y
     [ "$(printf '%s\n' "$ref" | grep 'check domain')" = "$(printf '%s\n' "$out" | grep 'check domain')" ] ||
         fail "the 3-rank message differs from the one-rank message: $out / $ref"
     echo "failure: 3 ranks stopped with exit 1 in $took s, the one-rank message: $(printf '%s\n' "$out" | grep 'check domain')"
+    ;;
+disk_full)
+    # A disk that fills under a 3-rank parallel write: exit 1 with the system's message, no
+    # signal and no hang (no rank left in a collective call another rank gave up), no
+    # temporary left, every snapshot on the disk whole and sealed, the energy log's last line
+    # whole. Needs root to mount the 2 MB tmpfs; skipped (77) otherwise.
+    mkdir -p disk
+    mount -t tmpfs -o size=2m tmpfs disk 2> /dev/null || { echo "cannot mount a tmpfs here (needs root)"; exit 77; }
+    trap 'umount "$work/disk"' EXIT
+    rc=0
+    out=$(run 3 disk/o "$scenes/dam_break_2d.yaml" --snapshot-every 1 --steps 100 2>&1) || rc=$?
+    [ "$rc" = 1 ] || fail "exit $rc, 1 expected: $out"
+    grep -q "No space left on device" <<< "$out" || fail "no disk message: $out"
+    if grep -q -i -E "signal|segmentation|core dumped" <<< "$out"; then fail "a rank crashed: $out"; fi
+    n=0
+    for f in disk/o/*.h5; do
+        "$sph" info --verify "$f" > /dev/null || fail "$f does not verify"
+        n=$((n + 1))
+    done
+    [ "$n" -ge 1 ] || fail "no snapshot written before the disk filled"
+    if ls disk/o/*.tmp > /dev/null 2>&1; then fail "a temporary is left: $(ls disk/o)"; fi
+    [ "$(tail -c 1 disk/o/dam_break_2d_energy.csv | od -An -c | tr -d ' ')" = '\n' ] || fail "torn energy log"
+    echo "disk_full: 3 ranks stopped with exit 1 ($(grep -m1 -o 'No space left on device.*' <<< "$out")); $n snapshots verify"
     ;;
 *) fail "unknown case $case_name" ;;
 esac

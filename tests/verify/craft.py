@@ -71,6 +71,13 @@ def id_at_next_id(f):
     d[...] = v
 
 
+def id_duplicate_far(f):
+    d = f["particles/id"]
+    v = d[...]
+    v[-1] = v[0]  # the first and the last row: different ranks' shares on a restart
+    d[...] = v
+
+
 def another_scene_text(f):
     f.attrs["scene_text"] = str(f.attrs["scene_text"]).replace("xsph_eps: 0.4", "xsph_eps: 0.3")
 
@@ -84,6 +91,7 @@ CASES = {
     "ids_all_zero": set_rows("id", all_ids_zero),
     "id_negative": set_rows("id", lambda v: v.__setitem__(2, -3)),
     "id_at_next_id": id_at_next_id,
+    "id_duplicate_far": id_duplicate_far,
     "particle_count_negative": set_attr("particle_count", np.int64(-1)),
     "particle_count_wrong": set_attr("particle_count", np.int64(5)),
     "time_nan": set_attr("time", np.float64("nan")),

@@ -2,6 +2,7 @@
 #define _GNU_SOURCE /* memmem */
 #include "io/checkpoint.h"
 
+#include <inttypes.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -351,76 +352,151 @@ static sph_status check_restart_scene(sph_sim *sim, const char *path, const char
     return SPH_OK;
 }
 
-/* Which rows of the snapshot this rank reads. One rank: all. Several: rank 0 reads the
- * positions and ids (checking them whole: finite, ids unique), finds each row's cell layer
- * on the run's grid and the slab bounds decomp_init would set from them; the rows are in
- * the global (cell, id) order, so rank r's particles are rows [split[r], split[r + 1]).
- * Rank 0 broadcasts the split and every rank then reads only its rows. A file whose layers
- * do not ascend (not written in that order) or a grid too small for the ranks makes every
- * rank read all rows, as before, and decomp_init keep each rank's own (and report). */
-static sph_status restart_rows(sph_sim *sim, const char *path, int64_t *first, int64_t *count)
+/* Rows [lo, hi) of `total` for rank r of P: the same cut as every rank computes. */
+static void share_of(int64_t total, int P, int r, int64_t *lo, int64_t *hi)
 {
-    const int P = comm_size(), me = comm_rank();
+    const int64_t q = total / P, rem = total % P;
+    *lo = r * q + (r < rem ? r : rem);
+    *hi = *lo + q + (r < rem ? 1 : 0);
+}
+
+typedef struct id_row {
+    int64_t id, row;
+} id_row;
+
+static int cmp_id_row(const void *a, const void *b)
+{
+    const id_row *x = a, *y = b;
+    return x->id < y->id ? -1 : x->id > y->id ? 1 : (x->row > y->row) - (x->row < y->row);
+}
+
+/* The ids of the whole file unique, each rank holding rows [lo, lo + n): every (id, row)
+ * goes to rank id mod P, which sorts what it receives. Collective; 8 + 8 bytes a particle
+ * travel once. */
+static sph_status ids_unique(const char *path, const int64_t *id, size_t n, int64_t lo,
+                             sph_error *err)
+{
+    const int P = comm_size();
+    size_t *counts = calloc((size_t)P, sizeof *counts), *at = calloc((size_t)P, sizeof *at);
+    id_row *send = malloc((n ? n : 1) * sizeof *send);
+    void *recv = NULL;
+    size_t recv_bytes = 0;
+    sph_status st = SPH_OK;
+    if (!counts || !at || !send)
+        st = err_set(err, SPH_ERR_RUNTIME, "out of memory (restart)");
+    if (st == SPH_OK) {
+        for (size_t i = 0; i < n; i++)
+            counts[id[i] % P] += sizeof *send; /* ids >= 0: checked by the read */
+        for (int q = 1; q < P; q++)
+            at[q] = at[q - 1] + counts[q - 1] / sizeof *send;
+        for (size_t i = 0; i < n; i++)
+            send[at[id[i] % P]++] = (id_row){id[i], lo + (int64_t)i};
+    }
+    if ((st = comm_agree(st, err)) == SPH_OK &&
+        !comm_alltoallv_bytes(send, counts, &recv, &recv_bytes, NULL))
+        st = err_set(err, SPH_ERR_RUNTIME, "out of memory (restart)");
+    if (st == SPH_OK) {
+        id_row *got = recv;
+        const size_t k = recv_bytes / sizeof *got;
+        if (k > 1)
+            qsort(got, k, sizeof *got, cmp_id_row);
+        for (size_t i = 1; i < k && st == SPH_OK; i++)
+            if (got[i].id == got[i - 1].id)
+                st = err_set(err, SPH_ERR_INPUT, "%s: dataset /particles/id: rows %" PRId64
+                             " and %" PRId64 " both hold %" PRId64 " (ids must be unique)",
+                             path, got[i - 1].row, got[i].row, got[i].id);
+    }
+    free(recv);
+    free(send);
+    free(at);
+    free(counts);
+    return comm_agree(st, err);
+}
+
+/* Which rows of the snapshot this rank reads. One rank: all. Several: rank r reads 1/P of
+ * the positions and ids (rows share_of(r), checked as every read is), finds each row's cell
+ * layer on the run's grid, and the ids are checked unique over the whole file (ids_unique).
+ * The layer histograms summed over the ranks give the slab bounds decomp_init would set;
+ * the rows are in the global (cell, id) order, layers ascending, so rank r's particles are
+ * the rows of its layers: split[r] is the histogram's prefix sum at bounds[r], and every
+ * rank then reads only its rows. No rank holds more than its share at any time. A file
+ * whose layers do not ascend (not written in that order) or a grid too small for the ranks
+ * makes every rank read all rows, as before, and decomp_init keep each rank's own. */
+static sph_status restart_rows(sph_sim *sim, const char *path, int64_t total, int64_t *first,
+                               int64_t *count)
+{
+    const int P = comm_size(), me = comm_rank(), L = sim->grid.nlayers;
     *first = 0;
     *count = -1;
     sim->out.rows_spread = 0;
     if (P <= 1)
         return SPH_OK;
-    int64_t *split = calloc((size_t)P + 2, sizeof *split); /* split[P + 1]: 1 = use it */
-    sph_status st = split ? SPH_OK : err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory (restart)");
-    if (st == SPH_OK && me == 0) {
-        fields_registry probe;
-        fields_init(&probe);
-        io_meta *m = malloc(sizeof *m);
-        char *strings = NULL;
-        const int L = sim->grid.nlayers;
-        int64_t *hist = calloc((size_t)L, sizeof *hist);
-        int *bounds = calloc((size_t)P + 1, sizeof *bounds);
-        if (!m || !hist || !bounds || fields_add(&probe, "position", "m", FIELD_F64, sim->sc.dim,
-                                                 FIELD_RESTART) < 0 ||
-            fields_add(&probe, "id", "1", FIELD_I64, 1, FIELD_RESTART) < 0)
-            st = err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory (restart)");
-        else
-            st = io_read_snapshot_rows(path, &probe, m, &strings, 0, -1, &sim->err);
-        if (st == SPH_OK) {
-            const double *x = fields_data(&probe, 0);
-            int ascending = 1, prev = 0;
-            for (size_t i = 0; i < probe.n && ascending; i++) {
-                const int l = cells_layer_of(&sim->grid, x + i * (size_t)sim->sc.dim);
-                ascending = l >= prev;
-                hist[l]++;
-                prev = l;
-            }
-            if (ascending && decomp_split(hist, L, P, CELLS_REACH, bounds)) {
-                size_t i = 0;
-                prev = 0;
-                for (int r = 0; r <= P; r++) {
-                    while (i < probe.n &&
-                           cells_layer_of(&sim->grid, x + i * (size_t)sim->sc.dim) < bounds[r])
-                        i++;
-                    split[r] = r == P ? (int64_t)probe.n : (int64_t)i;
-                }
-                split[P + 1] = 1;
+    fields_registry probe;
+    fields_init(&probe);
+    io_meta *m = malloc(sizeof *m);
+    char *strings = NULL;
+    int64_t *hist = calloc((size_t)L, sizeof *hist), *split = calloc((size_t)P + 1, sizeof *split);
+    int64_t *edges = calloc(3 * (size_t)P, sizeof *edges); /* per rank: ascending, first, last */
+    int *bounds = calloc((size_t)P + 1, sizeof *bounds);
+    int64_t lo, hi;
+    share_of(total, P, me, &lo, &hi);
+    sph_status st = SPH_OK;
+    if (!m || !hist || !split || !edges || !bounds ||
+        fields_add(&probe, "position", "m", FIELD_F64, sim->sc.dim, FIELD_RESTART) < 0 ||
+        fields_add(&probe, "id", "1", FIELD_I64, 1, FIELD_RESTART) < 0)
+        st = err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory (restart)");
+    else
+        st = io_read_snapshot_rows(path, &probe, m, &strings, lo, hi - lo, &sim->err);
+    int64_t mine[3] = {1, L, -1};
+    if (st == SPH_OK) {
+        const double *x = fields_data(&probe, 0);
+        for (size_t i = 0; i < probe.n; i++) {
+            const int l = cells_layer_of(&sim->grid, x + i * (size_t)sim->sc.dim);
+            if (i == 0)
+                mine[1] = l;
+            else if (l < mine[2])
+                mine[0] = 0;
+            mine[2] = l;
+            hist[l]++;
+        }
+    }
+    if ((st = comm_agree(st, &sim->err)) == SPH_OK)
+        st = ids_unique(path, fields_data(&probe, 1), probe.n, lo, &sim->err);
+    if (st == SPH_OK) {
+        comm_allgather_l(mine, 3, edges);
+        comm_sum_l_array(hist, L);
+        int ascending = 1;
+        int64_t prev = 0;
+        for (int r = 0; r < P; r++) {
+            const int64_t *e = edges + 3 * r;
+            ascending &= e[0] == 1;
+            if (e[2] >= 0) { /* a rank with rows */
+                ascending &= e[1] >= prev;
+                prev = e[2];
             }
         }
-        free(bounds);
-        free(hist);
-        free(strings);
-        free(m);
-        fields_free(&probe);
+        if (ascending && decomp_split(hist, L, P, CELLS_REACH, bounds)) {
+            int64_t below = 0;
+            int l = 0;
+            for (int r = 0; r < P; r++) {
+                for (; l < bounds[r]; l++)
+                    below += hist[l];
+                split[r] = below;
+            }
+            split[P] = total;
+            *first = split[me];
+            *count = split[me + 1] - split[me];
+            sim->out.rows_spread = 1;
+        }
     }
-    if ((st = comm_agree(st, &sim->err)) != SPH_OK) {
-        free(split);
-        return st;
-    }
-    comm_bcast_bytes(split, ((size_t)P + 2) * sizeof *split, 0);
-    if (split[P + 1]) {
-        *first = split[me];
-        *count = split[me + 1] - split[me];
-        sim->out.rows_spread = 1;
-    }
+    free(bounds);
+    free(edges);
     free(split);
-    return SPH_OK;
+    free(hist);
+    free(strings);
+    free(m);
+    fields_free(&probe);
+    return st;
 }
 
 sph_status checkpoint_restore(sph_sim *sim, const char *path)
@@ -451,9 +527,10 @@ sph_status checkpoint_restore(sph_sim *sim, const char *path)
     free(strings);
     strings = NULL;
     int64_t first = 0, count = -1;
+    const int64_t total = m->particle_count;
     st = comm_agree(st, &sim->err);
     if (st == SPH_OK)
-        st = restart_rows(sim, path, &first, &count);
+        st = restart_rows(sim, path, total, &first, &count);
     if (st == SPH_OK)
         st = io_read_snapshot_rows(path, &sim->reg, m, &strings, first, count, &sim->err);
     if (st == SPH_OK) {

@@ -1,12 +1,15 @@
 /* snapshot: see snapshot.h. */
 #include "io/snapshot.h"
 
+#include <errno.h>
+#include <fcntl.h>
 #include <inttypes.h>
 #include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "base/comm.h"
 #include "base/strbuf.h"
@@ -430,6 +433,17 @@ static sph_status write_dataset(h5_handles *h, const char *file, const char *nam
     return SPH_OK;
 }
 
+/* In a parallel write every rank must make the same collective calls: a rank that failed
+ * one (a full disk under one rank's write) must not go on to the close while the others are
+ * in the next write. After each step the ranks agree on the status (serial: nothing to
+ * agree); 1 when the write is to be abandoned, by every rank together. */
+static int diverged(const io_rows *rows, sph_status *st, sph_error *err)
+{
+    if (rows->parallel)
+        *st = comm_agree(*st, err);
+    return *st != SPH_OK;
+}
+
 /* `index` holds rows->n values (NULL when 0), made by the caller. `fapl` is H5P_DEFAULT or
  * the MPI-IO access list. */
 static sph_status write_snapshot_file(const char *tmp, const fields_registry *r, const io_meta *m,
@@ -467,10 +481,11 @@ static sph_status write_snapshot_file(const char *tmp, const fields_registry *r,
             goto fail;
         }
         st = write_dataset(&h, tmp, f->name, f->type, f->ncomp, rows, f->data, f->unit, err);
-        if (st)
+        if (diverged(rows, &st, err))
             goto fail;
     }
-    if ((st = write_dataset(&h, tmp, "index", FIELD_I64, 1, rows, index, "1", err)))
+    st = write_dataset(&h, tmp, "index", FIELD_I64, 1, rows, index, "1", err);
+    if (diverged(rows, &st, err))
         goto fail;
 
     /* Root attributes (in parallel every rank writes the same values). */
@@ -490,9 +505,11 @@ static sph_status write_snapshot_file(const char *tmp, const fields_registry *r,
             char what[80];
             snprintf(what, sizeof what, "attribute %s", nums[i].name);
             st = h5_fail(err, SPH_ERR_RUNTIME, failed, tmp, what);
-            goto fail;
+            break;
         }
     }
+    if (diverged(rows, &st, err))
+        goto fail;
     char hash[17];
     scene_hash_text(m->scene_text, hash);
     const char *strs[4][2] = {{"scene_name", m->scene_name ? m->scene_name : ""},
@@ -505,9 +522,11 @@ static sph_status write_snapshot_file(const char *tmp, const fields_registry *r,
             char what[80];
             snprintf(what, sizeof what, "attribute %s", strs[i][0]);
             st = h5_fail(err, SPH_ERR_RUNTIME, failed, tmp, what);
-            goto fail;
+            break;
         }
     }
+    if (diverged(rows, &st, err))
+        goto fail;
     for (int i = 0; i < m->nattrs; i++) {
         const io_attr *a = &m->attrs[i];
         const char *failed;
@@ -521,9 +540,11 @@ static sph_status write_snapshot_file(const char *tmp, const fields_registry *r,
             char what[80];
             snprintf(what, sizeof what, "attribute %s", a->name);
             st = h5_fail(err, SPH_ERR_RUNTIME, failed, tmp, what);
-            goto fail;
+            break;
         }
     }
+    if (diverged(rows, &st, err))
+        goto fail;
 
     H5Gclose(h.g);
     h.g = -1;
@@ -631,6 +652,40 @@ sph_status io_write_snapshot(const char *dir, const char *name, const fields_reg
     return SPH_OK;
 }
 
+/* An upper bound of a snapshot's size: its datasets, the scene text (twice: attribute and
+ * heap) and room for HDF5's metadata (chunk indices, headers, the user block). */
+static uint64_t snapshot_bytes(const fields_registry *r, const io_meta *m, int64_t total)
+{
+    uint64_t row = 8; /* /particles/index */
+    for (int i = 0; i < r->count; i++)
+        if (r->f[i].flags & (FIELD_OUTPUT | FIELD_RESTART))
+            row += (uint64_t)elem_size_of(r->f[i].type) * (uint64_t)r->f[i].ncomp;
+    const uint64_t rows = (uint64_t)(total > 0 ? total : 0);
+    const uint64_t text = m->scene_text ? 2 * (uint64_t)strlen(m->scene_text) : 0;
+    return rows * row + rows * row / 64 + text + ((uint64_t)128 << 10);
+}
+
+/* A parallel write that meets a full disk half-way leaves HDF5 1.10 unable to close the
+ * file (its id stays open over freed state; the clean-up at exit then faults). So the
+ * space is claimed first, on rank 0 alone and before any collective call: posix_fallocate
+ * of the file's upper bound refuses a full disk or quota with the system's message. The
+ * space is given back when H5Fcreate truncates the file; a disk filled by another process
+ * in between is not covered. Where the file system cannot allocate (EOPNOTSUPP, EINVAL) the
+ * check is skipped. */
+static sph_status reserve_space(const char *tmp, uint64_t bytes, sph_error *err)
+{
+    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd < 0)
+        return err_set(err, SPH_ERR_RUNTIME, "cannot create %s: %s", tmp, strerror(errno));
+    const int rc = posix_fallocate(fd, 0, (off_t)bytes); /* returns the error number */
+    close(fd);
+    if (rc == 0 || rc == EOPNOTSUPP || rc == EINVAL)
+        return SPH_OK;
+    remove(tmp);
+    return err_set(err, SPH_ERR_RUNTIME, "cannot write %s: %s (%.3g MB needed)", tmp,
+                   strerror(rc), (double)bytes / 1e6);
+}
+
 sph_status io_write_snapshot_parallel(const char *dir, const char *name,
                                       const fields_registry *r, const io_meta *m,
                                       int64_t offset, int64_t total, char *path_out,
@@ -659,6 +714,8 @@ sph_status io_write_snapshot_parallel(const char *dir, const char *name,
         else if (!comm_hdf5_set_collective(dxpl))
             st = h5_fail(err, SPH_ERR_RUNTIME, "H5Pset_dxpl_mpio", tmp, NULL);
     }
+    if (st == SPH_OK && comm_rank() == 0)
+        st = reserve_space(tmp, snapshot_bytes(r, m, total), err);
     const int attempted = (st = comm_agree(st, err)) == SPH_OK; /* the same on every rank */
     if (attempted) {
         const io_rows rows = {r->n, (size_t)offset, (size_t)total, dxpl, 1};
@@ -1012,6 +1069,7 @@ static sph_status read_snapshot_file(const char *path, hid_t f, fields_registry 
     m->scene_text = block + ln + 1;
 
     collect_attrs(f, m);
+    m->particle_count = total;
     if ((st = check_header(path, f, m, have_count, total, err)) != SPH_OK)
         return st;
     const hsize_t n = (hsize_t)total;
@@ -1121,10 +1179,12 @@ static sph_status read_snapshot(const char *path, fields_registry *r, io_meta *m
         H5Fclose(f);
     }
     io_h5_quiet_end(&q);
-    if (st == SPH_OK && (seal.step != m->step || seal.time != m->time))
-        st = err_set(err, SPH_ERR_INPUT, "%s: the seal says step %ld at t = %.17g, the "
-                     "attributes step %ld at t = %.17g", path, seal.step, seal.time, m->step,
-                     m->time);
+    if (st == SPH_OK && (seal.step != m->step || seal.time != m->time ||
+                         seal.particle_count != m->particle_count))
+        st = err_set(err, SPH_ERR_INPUT, "%s: the seal says step %ld, t = %.17g, %" PRId64
+                     " particles, the attributes step %ld, t = %.17g, %" PRId64 " particles",
+                     path, seal.step, seal.time, seal.particle_count, m->step, m->time,
+                     m->particle_count);
     if (st != SPH_OK) {
         free(*strings);
         *strings = NULL;

@@ -60,6 +60,7 @@ typedef struct io_meta {
     double time, dt;
     long step;
     int dim;
+    int64_t particle_count; /* set by the readers (the file's particle_count); writers ignore it */
     const char *scene_name;
     const char *scene_text;
     int nattrs;
