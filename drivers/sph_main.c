@@ -47,8 +47,10 @@ static const char *usage_text =
     "      SIGTERM, SIGINT, SIGUSR1 or a file DIR/stop: finish the step, write a snapshot,\n"
     "        exit 3; a second SIGTERM or SIGINT ends the process at once.\n"
     "      --timings prints the seconds spent per stage (rank 0's) when the run ends.\n"
-    "  sph check SCENE.yaml [--set KEY=VALUE ...]\n"
+    "  sph check SCENE.yaml [--set KEY=VALUE ...] [--build]\n"
     "      Validate a scene and print every resolved key and where its value came from.\n"
+    "      --build also makes the particles and checks the start state as run does (the\n"
+    "      rates at t = 0, the failure checks), writing nothing, and prints their count.\n"
     "  sph info FILE.h5 [--verify]\n"
     "      Print a snapshot's header. --verify also reads every dataset and checks its\n"
     "      checksum and the ranges a restart needs (exit 2 naming what is wrong).\n"
@@ -123,7 +125,7 @@ typedef struct cli {
     int nsets;
     long steps, snap_every, keep_ckpt;
     double max_wall, ckpt_every; /* < 0: not given */
-    int quiet, timings, overwrite, latest;
+    int quiet, timings, overwrite, latest, build;
 } cli;
 
 static int parse_cli(int argc, char **argv, int first, cli *c, int allow_run_opts)
@@ -172,6 +174,8 @@ static int parse_cli(int argc, char **argv, int first, cli *c, int allow_run_opt
                                                : "--checkpoint-every needs seconds or HH:MM:SS",
                                    has_next ? argv[i + 1] : NULL);
             i++;
+        } else if (!allow_run_opts && strcmp(a, "--build") == 0) {
+            c->build = 1;
         } else if (allow_run_opts && strcmp(a, "--overwrite") == 0) {
             c->overwrite = 1;
         } else if (allow_run_opts && strcmp(a, "--quiet") == 0) {
@@ -453,7 +457,18 @@ static int cmd_check(int argc, char **argv)
     if (st != SPH_OK)
         return fail(sim, st);
     fputs(yaml, stdout);
-    fprintf(stderr, "%s: scene '%s' is valid\n", c.scene, sph_sim_scene_name(sim));
+    if (c.build) {
+        /* As run starts, with no file written: the particles, the rates at t = 0, the
+         * checks of the start state. */
+        const sph_run_options o = {NULL, 0, 0, 0, 0};
+        if ((st = sph_sim_init(sim, &o, NULL)) != SPH_OK)
+            return fail(sim, st);
+        fprintf(stderr, "%s: scene '%s' is valid; %zu particles built (%zu bytes each), start "
+                "state checked\n", c.scene, sph_sim_scene_name(sim), sph_sim_particle_count(sim),
+                sph_sim_bytes_per_particle(sim));
+    } else {
+        fprintf(stderr, "%s: scene '%s' is valid\n", c.scene, sph_sim_scene_name(sim));
+    }
     sph_sim_destroy(sim);
     return 0;
 }

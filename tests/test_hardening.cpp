@@ -116,6 +116,28 @@ TEST(Hardening, InitialStateIsCheckedBeforeTheFirstSnapshot)
     EXPECT_FALSE(file_exists(d + "/o"));
 }
 
+TEST(Hardening, CheckBuildRefusesTheStartStateRunWouldRefuse)
+{
+    // The same overflowing mass: plain `check` validates keys only (exit 0); `check --build`
+    // makes the particles and checks the start state as run does: exit 2, the same message,
+    // nothing written anywhere.
+    std::string d = make_temp_dir("check_build"), out;
+    const std::string args = "check " + scene_path("dam_break_2d.yaml") + " --set fluid.mass=1e305";
+    EXPECT_EQ(sph(args, &out), 0) << out;
+    EXPECT_EQ(sph(args + " --build", &out), 2) << out;
+    EXPECT_TRUE(contains(out, "--set fluid.mass: the state at the start fails its checks")) << out;
+    EXPECT_TRUE(contains(out, "density at the start is not finite")) << out;
+    // A sound scene: the lattice's count (dam_break_2d: a column of 39 x 79 lattice points),
+    // and no file made in the working directory.
+    EXPECT_EQ(run("cd " + d + " && timeout 30 " + sph_exe() + " check " +
+                      scene_path("dam_break_2d.yaml") + " --build",
+                  &out),
+              0)
+        << out;
+    EXPECT_TRUE(contains(out, "; " + std::to_string(39 * 79) + " particles built")) << out;
+    EXPECT_TRUE(list_dir(d).empty()) << "check --build wrote a file";
+}
+
 TEST(Hardening, FiniteBlowUpStopsEarly)
 {
     std::string d = make_temp_dir("blowup"), out;
