@@ -305,7 +305,8 @@ static void print_stop(sph_sim *sim, const cli *c)
         snprintf(why, sizeof why, "on the stop file %s/stop (removed)", dir);
         break;
     case SPH_STOP_WALL_TIME:
-        snprintf(why, sizeof why, "before the wall-time limit");
+        snprintf(why, sizeof why, "before the wall-time limit of %.6g s (%.3g s elapsed)",
+                 sph_sim_wall_limit(sim), sph_sim_wall_elapsed(sim));
         break;
     default:
         snprintf(why, sizeof why, "on request");

@@ -469,6 +469,8 @@ sph_status sph_sim_find_latest_snapshot(sph_sim *sim, const char *dir, char *pat
 
 sph_stop_reason sph_sim_stop_reason(const sph_sim *sim) { return (sph_stop_reason)sim->ctl.stop_reason; }
 int sph_sim_stop_signal(const sph_sim *sim) { return sim->ctl.stop_signal; }
+double sph_sim_wall_limit(const sph_sim *sim) { return sim->sc.max_wall_time; }
+double sph_sim_wall_elapsed(const sph_sim *sim) { return now_seconds() - sim->ctl.created; }
 const char *sph_sim_last_snapshot(const sph_sim *sim) { return sim->out.last_file; }
 
 int sph_max_threads(void)

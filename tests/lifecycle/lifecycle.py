@@ -249,7 +249,7 @@ def case_max_wall_time():
     elapsed = time.time() - t0
     if rc != 3:
         fail("max-wall-time: exit %d, expected 3:\n%s" % (rc, out))
-    step, snap = stop_line(out, "before the wall-time limit")
+    step, snap = stop_line(out, "before the wall-time limit of 5 s (")
     if elapsed > 5 + 30:
         fail("max-wall-time: the process took %.1f s against a 5 s limit" % elapsed)
     if step_of(snap) != step:

@@ -106,6 +106,10 @@ typedef enum sph_stop_reason {
 void sph_request_stop(int signo);
 sph_stop_reason sph_sim_stop_reason(const sph_sim *sim);
 int sph_sim_stop_signal(const sph_sim *sim);
+/* The wall-time limit in force (run.max_wall_time, s; 0 = none) and the wall-clock seconds
+ * since sph_sim_create (rank 0's clock). */
+double sph_sim_wall_limit(const sph_sim *sim);
+double sph_sim_wall_elapsed(const sph_sim *sim);
 /* The last snapshot written, joined to the output directory (rank 0; "" before any). */
 const char *sph_sim_last_snapshot(const sph_sim *sim);
 
