@@ -14,7 +14,7 @@ if(SPH_HAVE_MPI)
   add_test(NAME mpi.without_mpi_suite
     COMMAND ctest --test-dir ${SPH_NOMPI_DIR} --output-on-failure)
   set_tests_properties(mpi.without_mpi_suite PROPERTIES FIXTURES_REQUIRED nompi TIMEOUT 1200 LABELS mpi)
-  foreach(case equivalence_2d equivalence_3d equivalence_bounded equivalence_rk4_emitter
+  foreach(case equivalence_2d equivalence_3d equivalence_bounded equivalence_rk4_emitter equivalence_open
                equivalence_adaptive_leapfrog equivalence_wcsph equivalence_wcsph_dynamic_rk4 halo migration balance restart failure
                parallel_snapshot verify disk_full)
     set(extra "")

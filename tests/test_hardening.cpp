@@ -262,7 +262,7 @@ TEST_F(DiskFull, EnergyLogIsCutBackToItsLastWholeLine)
 {
     io_energy_log log;
     sph_error err = {{0}};
-    ASSERT_EQ(io_energy_open(&log, dir.c_str(), "full", 0, 1, &err), SPH_OK) << err.msg;
+    ASSERT_EQ(io_energy_open(&log, dir.c_str(), "full", 0, 1, 0, &err), SPH_OK) << err.msg;
     // Fill the rest of the file system, then write rows until one fails.
     std::string out;
     run("dd if=/dev/zero of=" + dir + "/filler bs=4k 2>/dev/null", &out);

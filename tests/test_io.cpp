@@ -545,7 +545,7 @@ TEST(IoEnergy, HeaderThenRoundTrippableLines)
     std::string dir = make_temp_dir("io_energy");
     io_energy_log log;
     sph_error err = {{0}};
-    ASSERT_EQ(io_energy_open(&log, dir.c_str(), "e", 0, 0, &err), SPH_OK) << err.msg;
+    ASSERT_EQ(io_energy_open(&log, dir.c_str(), "e", 0, 0, 0, &err), SPH_OK) << err.msg;
     for (long s = 0; s < 3; s++) {
         io_energy_row r = row_for(s);
         ASSERT_EQ(io_energy_write(&log, &r, &err), SPH_OK) << err.msg;
@@ -581,7 +581,7 @@ TEST(IoEnergy, RestartKeepsEarlierStepsAndAppends)
     std::string dir = make_temp_dir("io_energy_restart");
     io_energy_log log;
     sph_error err = {{0}};
-    ASSERT_EQ(io_energy_open(&log, dir.c_str(), "e", 0, 0, &err), SPH_OK) << err.msg;
+    ASSERT_EQ(io_energy_open(&log, dir.c_str(), "e", 0, 0, 0, &err), SPH_OK) << err.msg;
     for (long s = 0; s < 10; s++) {
         io_energy_row r = row_for(s);
         ASSERT_EQ(io_energy_write(&log, &r, &err), SPH_OK);
@@ -594,7 +594,7 @@ TEST(IoEnergy, RestartKeepsEarlierStepsAndAppends)
     std::fputs("10,3.3333", fp);
     std::fclose(fp);
 
-    ASSERT_EQ(io_energy_open(&log, dir.c_str(), "e", 1, 5, &err), SPH_OK) << err.msg;
+    ASSERT_EQ(io_energy_open(&log, dir.c_str(), "e", 1, 5, 0, &err), SPH_OK) << err.msg;
     for (long s = 5; s < 8; s++) {
         io_energy_row r = row_for(s);
         ASSERT_EQ(io_energy_write(&log, &r, &err), SPH_OK);
@@ -608,7 +608,7 @@ TEST(IoEnergy, RestartKeepsEarlierStepsAndAppends)
     EXPECT_FALSE(file_exists(path + ".tmp"));
 
     // Appending to a log that does not exist starts one.
-    ASSERT_EQ(io_energy_open(&log, dir.c_str(), "fresh", 1, 100, &err), SPH_OK) << err.msg;
+    ASSERT_EQ(io_energy_open(&log, dir.c_str(), "fresh", 1, 100, 0, &err), SPH_OK) << err.msg;
     io_energy_close(&log);
     EXPECT_EQ(read_file(dir + "/fresh_energy.csv"), std::string(kHeader) + "\n");
 }
@@ -618,7 +618,7 @@ TEST(IoEnergy, UnwritableDirectoryFails)
     std::string dir = make_temp_dir("io_energy_nodir");
     io_energy_log log;
     sph_error err = {{0}};
-    EXPECT_EQ(io_energy_open(&log, (dir + "/missing").c_str(), "e", 0, 0, &err), SPH_ERR_RUNTIME);
+    EXPECT_EQ(io_energy_open(&log, (dir + "/missing").c_str(), "e", 0, 0, 0, &err), SPH_ERR_RUNTIME);
     EXPECT_NE(std::string(err.msg).find(dir + "/missing/e_energy.csv"), std::string::npos)
         << err.msg;
     EXPECT_EQ(log.fp, nullptr);

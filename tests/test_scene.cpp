@@ -151,6 +151,18 @@ double particle_estimate(const scene &s)
         double stop = e.stop >= 0 ? std::min(e.stop, s.t_end) : s.t_end;
         total += e.rate * std::max(0.0, stop - e.start);
     }
+    for (int k = 0; k < s.ninlets; k++) { // every lattice layer let in by the end (upper bound)
+        const scene_inlet &in = s.inlets[k];
+        double sp = in.spacing > 0 ? in.spacing : s.spacing, across = 1.0, u = 0.0;
+        for (int a = 0; a < s.dim; a++) {
+            if (in.box.lo[a] == in.box.hi[a])
+                u = std::fabs(in.velocity[a]);
+            else
+                across *= std::floor((in.box.hi[a] - in.box.lo[a]) / sp + 1e-9);
+        }
+        double stop = in.stop >= 0 ? std::min(in.stop, s.t_end) : s.t_end;
+        total += across * (std::floor(std::max(0.0, stop - in.start) * u / sp) + 1.0);
+    }
     return total;
 }
 

@@ -75,8 +75,8 @@ static double box_points(const scene *sc, const scene_box *b, double sp)
     return n;
 }
 
-/* The particles a run can reach: blocks, walls, what the emitters add by run.end_time
- * (*emitted of them). */
+/* The particles a run can reach: blocks, walls, what the emitters and inlets add by
+ * run.end_time (*emitted of them; an outlet's removals are not counted: an upper bound). */
 static double scene_particle_estimate(const scene *sc, int layers, double *emitted)
 {
     double n = 0.0;
@@ -100,6 +100,20 @@ static double scene_particle_estimate(const scene *sc, int layers, double *emitt
         double t1 = em->stop >= 0 && em->stop < sc->t_end ? em->stop : sc->t_end;
         if (t1 > em->start)
             *emitted += floor(em->rate * (t1 - em->start));
+    }
+    for (int q = 0; q < sc->ninlets; q++) { /* every layer an inlet lets in by the end */
+        const scene_inlet *in = &sc->inlets[q];
+        const double sp = in->spacing > 0 ? in->spacing : sc->spacing;
+        double across = 1.0, u = 0.0;
+        for (int k = 0; k < sc->dim; k++) {
+            if (in->box.lo[k] == in->box.hi[k])
+                u = fabs(in->velocity[k]);
+            else
+                across *= floor((in->box.hi[k] - in->box.lo[k]) / sp + 1e-9);
+        }
+        const double t1 = in->stop >= 0 && in->stop < sc->t_end ? in->stop : sc->t_end;
+        if (t1 >= in->start)
+            *emitted += across * (floor((t1 - in->start) * u / sp) + 1.0);
     }
     return n + *emitted;
 }
@@ -204,6 +218,14 @@ sph_status model_choose(sph_sim *sim)
     md->g = sqrt(g2);
     for (int k = 0; k < 3; k++)
         md->zhat[k] = md->g > 0 && k < sc->dim ? -sc->gravity[k] / md->g : 0.0;
+    /* Which domain faces are open: the top (walls.open_top: the face gravity points away
+     * from) and the outlets. */
+    for (int k = 0; k < 3; k++) {
+        md->face_open[k][0] = sc->box_open_top && md->zhat[k] < -0.5;
+        md->face_open[k][1] = sc->box_open_top && md->zhat[k] > 0.5;
+    }
+    for (int o = 0; o < sc->noutlets; o++)
+        md->face_open[sc->outlets[o].face / 2][sc->outlets[o].face % 2] = 2;
     return SPH_OK;
 }
 

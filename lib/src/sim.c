@@ -155,7 +155,9 @@ static sph_status build_start(sph_sim *sim)
         (st = build_walls(sim)) != SPH_OK ||
         (st = build_emit(sim, 0.0)) != SPH_OK)
         return st;
-    if (sim->reg.n == 0 && sim->sc.nemitters == 0)
+    if (sim->sc.ninlets > 0 && (st = comm_agree(build_inlets(sim, 0.0), &sim->err)) != SPH_OK)
+        return st;
+    if (sim->reg.n == 0 && sim->sc.nemitters == 0 && sim->sc.ninlets == 0)
         return err_set(&sim->err, SPH_ERR_INPUT, "%s: the fluid blocks hold no particle "
                        "(block smaller than the spacing?)", sim->sc.file);
     if (sim->integ->start)
@@ -382,6 +384,12 @@ sph_status sph_sim_step(sph_sim *sim)
     model_body_forces(sim);
     if (sim->sc.nemitters > 0 && (st = build_emit(sim, sim->clock.time)) != SPH_OK)
         return st;
+    if (sim->sc.ninlets > 0) {
+        if ((st = comm_agree(build_inlets(sim, sim->clock.time), &sim->err)) != SPH_OK)
+            return st;
+        /* what enters raises the energy the energy check allows */
+        sim->eref.energy_ref += fabs(sim->stats.inflow_energy);
+    }
     /* Every rank steps, even one that holds no particle now: the step's collectives need
      * all ranks. The integrate timer excludes the rate evaluations it asked for. */
     double rates0 = rates_seconds(sim);
@@ -389,7 +397,9 @@ sph_status sph_sim_step(sph_sim *sim)
         return st;
     double tb = now_seconds();
     sim->timer[SIM_T_INTEGRATE] += (tb - t0) - (rates_seconds(sim) - rates0);
+    boundary_inlet_buffer(sim);
     sim->stats.wall_loss = boundary_apply(sim);
+    boundary_outflow(sim);
     sim->timer[SIM_T_WALLS] += now_seconds() - tb;
     sim->clock.time += sim->clock.dt;
     sim->clock.step++;

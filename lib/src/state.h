@@ -82,6 +82,9 @@ typedef struct sim_model {
     double fext[3];          /* gravity + scheduled forces active this step */
     double fsched[3];        /* scheduled forces only */
     double mass0;            /* particle mass at fluid.spacing */
+    /* face_open[axis][upper]: 0 = a walled face, 1 = the open top, 2 = an outlet (no box
+     * wall acts there and no wall particles lie beyond it; an outlet removes what crosses). */
+    int face_open[3][2];
 } sim_model;
 
 typedef struct sim_clock {
@@ -92,6 +95,7 @@ typedef struct sim_clock {
 typedef struct sim_build {
     int64_t next_id;
     int64_t emitted[SCENE_MAX_ITEMS];
+    int64_t inlet_layers[SCENE_MAX_ITEMS]; /* lattice layers each inlet has let in */
 } sim_build;
 
 typedef struct sim_step_stats {
@@ -101,6 +105,9 @@ typedef struct sim_step_stats {
     double carry_left;   /* J */
     double bound_excess; /* J by which infeasible particles exceeded their budget */
     size_t infeasible;   /* particles with no alpha meeting their budget */
+    /* open boundaries, this step, over all ranks: mass (kg) and energy (kinetic +
+     * potential, J) of what the inlets let in and the outlets took out */
+    double inflow_mass, inflow_energy, outflow_mass, outflow_energy;
 } sim_step_stats;
 
 typedef struct sim_energy_ref {

@@ -1,4 +1,4 @@
-# expect: bad_no_fluid.yaml:7: key 'fluid.blocks': the scene has no fluid: give at least one block (fluid.blocks) or
+# expect: bad_no_fluid.yaml:7: key 'fluid.blocks': the scene has no fluid: give at least one block (fluid.blocks), emitter (fluid.emitters) or inlet (boundary.inlets)
 scene:
   name: bad
 domain:

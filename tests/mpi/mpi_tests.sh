@@ -69,6 +69,12 @@ equivalence_3d)
     equivalence 3d "$scenes/dam_break_3d.yaml" 200 --set fluid.spacing=0.025 \
         --set decomposition.balance_interval=13
     ;;
+equivalence_open)
+    # An inlet on the first rank's slab and an outlet on the last's (x, the slab axis):
+    # the layers let in, the particles removed and the budget columns agree for 1-4 ranks.
+    equivalence open "$scenes/channel_inflow_2d.yaml" 2000 --set decomposition.axis=x \
+        --set decomposition.balance_interval=50
+    ;;
 equivalence_bounded)
     # The seed's integrator with the hand-on scan across ranks, XSPH and walls.
     equivalence bounded "$scenes/block_in_box.yaml" 200 --set decomposition.axis=y \

@@ -67,6 +67,8 @@ static void fill_meta(sph_sim *sim, io_meta *m, int is_checkpoint)
     io_meta_put_l(m, "next_id", &l, 1);
     if (sim->sc.nemitters > 0)
         io_meta_put_l(m, "emitted", sim->build.emitted, sim->sc.nemitters);
+    if (sim->sc.ninlets > 0)
+        io_meta_put_l(m, "inlet_layers", sim->build.inlet_layers, sim->sc.ninlets);
     io_meta_put_d(m, "energy_start", &sim->eref.energy0, 1);
     io_meta_put_d(m, "energy_check_reference", &sim->eref.energy_ref, 1);
     io_meta_put_d(m, "mass0", &sim->model.mass0, 1);
@@ -226,6 +228,10 @@ sph_status checkpoint_log_line(sph_sim *sim)
     row.ranks = sim->dc.nranks;
     row.imbalance = sim->dc.imbalance;
     row.wall_seconds = sim->wall_step;
+    row.inflow_mass = sim->stats.inflow_mass;
+    row.outflow_mass = sim->stats.outflow_mass;
+    row.inflow_energy = sim->stats.inflow_energy;
+    row.outflow_energy = sim->stats.outflow_energy;
     return io_energy_write(&sim->out.log, &row, &sim->err);
 }
 
@@ -246,7 +252,8 @@ sph_status checkpoint_open_outputs(sph_sim *sim, int append)
         return st;
     snprintf(sim->out.xdmf_path, sizeof sim->out.xdmf_path, "%s%s%s.xdmf", sim->out.out_dir,
              *sim->out.out_dir ? "/" : "", sim->sc.name);
-    st = io_energy_open(&sim->out.log, sim->out.out_dir, sim->sc.name, append, sim->clock.step + 1, &sim->err);
+    st = io_energy_open(&sim->out.log, sim->out.out_dir, sim->sc.name, append, sim->clock.step + 1,
+                        sim->sc.ninlets + sim->sc.noutlets > 0, &sim->err);
     if (st != SPH_OK)
         return st;
     if (!sim->out.resolved)
@@ -543,6 +550,9 @@ sph_status checkpoint_restore(sph_sim *sim, const char *path)
         if ((a = io_meta_get(m, "emitted")))
             for (int e = 0; e < a->count && e < SCENE_MAX_ITEMS; e++)
                 sim->build.emitted[e] = a->l[e];
+        if ((a = io_meta_get(m, "inlet_layers")))
+            for (int e = 0; e < a->count && e < SCENE_MAX_ITEMS; e++)
+                sim->build.inlet_layers[e] = a->l[e];
         if ((a = io_meta_get(m, "energy_start")))
             sim->eref.energy0 = a->d[0];
         if ((a = io_meta_get(m, "energy_check_reference")))

@@ -11,12 +11,17 @@
 #include "base/strbuf.h"
 #include "io/files.h"
 
-static const char energy_header[] =
+static const char energy_header_plain[] =
     "step,time,dt,kinetic,potential,internal,total,wall_loss,alpha_mean,alpha_min,"
     "alpha_clamped_fraction,carry_left,forced_work,particles,ranks,imbalance,wall_seconds\n";
+static const char energy_header_flows[] =
+    "step,time,dt,kinetic,potential,internal,total,wall_loss,alpha_mean,alpha_min,"
+    "alpha_clamped_fraction,carry_left,forced_work,particles,ranks,imbalance,wall_seconds,"
+    "inflow_mass,outflow_mass,inflow_energy,outflow_energy\n";
 
 /* Keep the header and the lines of steps < first_step; everything else goes. */
-static sph_status energy_truncate(const char *path, long first_step, sph_error *err)
+static sph_status energy_truncate(const char *path, long first_step, const char *energy_header,
+                                  sph_error *err)
 {
     FILE *in = fopen(path, "r");
     if (!in) {
@@ -55,9 +60,11 @@ static sph_status energy_truncate(const char *path, long first_step, sph_error *
 }
 
 sph_status io_energy_open(io_energy_log *log, const char *dir, const char *name, int append,
-                          long first_step, sph_error *err)
+                          long first_step, int flows, sph_error *err)
 {
     log->fp = NULL;
+    log->flows = flows;
+    const char *energy_header = flows ? energy_header_flows : energy_header_plain;
     char file[512];
     int k = snprintf(file, sizeof file, "%s_energy.csv", name);
     if (k < 0 || (size_t)k >= sizeof file || !io_join_path(log->path, sizeof log->path, dir, file))
@@ -65,7 +72,7 @@ sph_status io_energy_open(io_energy_log *log, const char *dir, const char *name,
                        name);
     int fresh = 1;
     if (append) {
-        sph_status st = energy_truncate(log->path, first_step, err);
+        sph_status st = energy_truncate(log->path, first_step, energy_header, err);
         if (st != SPH_OK)
             return st;
         struct stat sb;
@@ -98,6 +105,9 @@ sph_status io_energy_write(io_energy_log *log, const io_energy_row *w, sph_error
                      w->wall_loss, w->alpha_mean, w->alpha_min, w->alpha_clamped_fraction,
                      w->carry_left, w->forced_work, w->particles, w->ranks, w->imbalance,
                      w->wall_seconds);
+    if (log->flows && k > 0 && (size_t)k < sizeof line) /* the open-boundary columns */
+        k += snprintf(line + k - 1, sizeof line - (size_t)(k - 1), ",%.17g,%.17g,%.17g,%.17g\n",
+                      w->inflow_mass, w->outflow_mass, w->inflow_energy, w->outflow_energy) - 1;
     if (k < 0 || (size_t)k >= sizeof line)
         return err_set(err, SPH_ERR_RUNTIME, "cannot format a line of %s", log->path);
     const int fd = fileno(log->fp);

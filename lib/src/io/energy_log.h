@@ -31,15 +31,21 @@ typedef struct io_energy_row {
     int ranks;        /* MPI ranks */
     double imbalance; /* max / mean particles per rank */
     double wall_seconds;
+    /* open boundaries (written only by a log opened with flows): kg and J this step */
+    double inflow_mass, outflow_mass, inflow_energy, outflow_energy;
 } io_energy_row;
 
 typedef struct io_energy_log {
     FILE *fp;
     char path[1024];
+    int flows; /* the four open-boundary columns follow wall_seconds */
 } io_energy_log;
 
+/* flows: the scene has inlets or outlets; the log then has the columns inflow_mass,
+ * outflow_mass, inflow_energy, outflow_energy after wall_seconds (a scene without them keeps
+ * the columns it always had). */
 sph_status io_energy_open(io_energy_log *log, const char *dir, const char *name, int append,
-                          long first_step, sph_error *err);
+                          long first_step, int flows, sph_error *err);
 sph_status io_energy_write(io_energy_log *log, const io_energy_row *row, sph_error *err);
 void io_energy_close(io_energy_log *log);
 

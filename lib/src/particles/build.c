@@ -2,8 +2,10 @@
 #include "particles/build.h"
 
 #include <math.h>
+#include <stdlib.h>
 
 #include <gsl/gsl_rng.h>
+
 /* The particle mass at fluid.spacing when the scene does not give one: the summation density
  * of an infinite lattice at that spacing then equals `density` exactly (fluid.mass_density,
  * or the scheme's lattice density, e.g. rho_0 where a stiff EOS would turn a lattice-sum
@@ -117,8 +119,7 @@ sph_status build_walls(sph_sim *sim)
          * (none above the open top). */
         long cnt[3] = {1, 1, 1}, nin[3] = {0, 0, 0}, nlo[3] = {0, 0, 0}, idx[3] = {0, 0, 0};
         for (int k = 0; k < dim; k++) {
-            int open_hi = sc->box_open_top && sim->model.zhat[k] > 0.5;
-            int open_lo = sc->box_open_top && sim->model.zhat[k] < -0.5;
+            const int open_lo = sim->model.face_open[k][0], open_hi = sim->model.face_open[k][1];
             nin[k] = (long)floor((sc->domain.hi[k] - sc->domain.lo[k]) / sp + 1e-9);
             nlo[k] = open_lo ? 0 : L;
             cnt[k] = nlo[k] + nin[k] + (open_hi ? 0 : L);
@@ -233,3 +234,61 @@ sph_status build_emit(sph_sim *sim, double t)
     return SPH_OK;
 }
 
+/* Inlets: layer k of an inlet enters at t_k = start + k s / |u| (k = 0, 1, ...; none after
+ * stop) on the face's lattice half a spacing downstream of the face, moved on by u (t - t_k)
+ * when it is added at t >= t_k, so the layers stay exactly one spacing apart whatever the
+ * step. Ids continue from next_id in inlet, layer and lattice order; the rank owning a
+ * position adds the particle, every rank counts its id. The mass and the energy (kinetic +
+ * potential) let in go to the step's statistics. */
+sph_status build_inlets(sph_sim *sim, double t)
+{
+    const scene *sc = &sim->sc;
+    const int dim = sc->dim;
+    /* Every rank walks every entering lattice point in the same order, so these sums are
+     * the same on every rank and for any rank count without a reduction. */
+    double mass_in = 0.0, energy_in = 0.0;
+    sph_status st = SPH_OK;
+    for (int q = 0; q < sc->ninlets && st == SPH_OK; q++) {
+        const scene_inlet *in = &sc->inlets[q];
+        if (t < in->start)
+            continue;
+        const double sp = in->spacing > 0 ? in->spacing : sc->spacing;
+        int axis = 0;
+        for (int a = 0; a < dim; a++)
+            if (in->box.lo[a] == in->box.hi[a])
+                axis = a;
+        const double u = in->velocity[axis], speed = fabs(u);
+        const double tt = (in->stop >= 0 && t > in->stop) ? in->stop : t;
+        const int64_t due = (int64_t)floor((tt - in->start) * speed / sp) + 1;
+        scene_box face = in->box; /* one lattice layer, downstream of the face */
+        face.lo[axis] = u > 0 ? in->box.lo[axis] : in->box.lo[axis] - sp;
+        face.hi[axis] = face.lo[axis] + sp;
+        long nper[3];
+        const size_t cnt = lattice_count(&face, sp, dim, nper);
+        const double m = sim->model.mass0 * pow(sp / sc->spacing, dim);
+        for (int64_t k = sim->build.inlet_layers[q]; k < due && st == SPH_OK; k++) {
+            const double shift = u * (t - (in->start + (double)k * sp / speed));
+            for (size_t p = 0; p < cnt && st == SPH_OK; p++) {
+                double x[3] = {0, 0, 0}, h = 0.0, uu = 0.0;
+                lattice_point(&face, sp, dim, nper, p, x);
+                x[axis] += shift;
+                for (int a = 0; a < dim; a++) {
+                    h += (x[a] - sc->floor_point[a]) * sim->model.zhat[a];
+                    uu += in->velocity[a] * in->velocity[a];
+                }
+                mass_in += m;
+                energy_in += m * sim->model.g * h + 0.5 * m * uu;
+                if (!decomp_owns(&sim->dc, x)) { /* another rank's: it takes the same id */
+                    sim->build.next_id++;
+                    continue;
+                }
+                st = append_particle(sim, x, in->velocity, m);
+            }
+        }
+        if (due > sim->build.inlet_layers[q])
+            sim->build.inlet_layers[q] = due;
+    }
+    sim->stats.inflow_mass = mass_in;
+    sim->stats.inflow_energy = energy_in;
+    return st;
+}

@@ -1,5 +1,6 @@
 /* build: the particles a scene starts with and adds: fluid blocks on a lattice, wall
- * particles outside the walled faces and in the obstacles, emitters, and the particle mass.
+ * particles outside the walled faces and in the obstacles, emitters, inlets, and the particle
+ * mass.
  *
  * Invariants:
  * - Lattice points lie at cell centres lo + (i + 1/2) s, x fastest; ids are assigned in
@@ -7,8 +8,11 @@
  *   order), so ids and positions do not depend on the thread or rank count.
  * - Jitter comes from one seeded generator (fluid.seed) drawn in lattice order.
  * - Under MPI every rank makes every block and wall particle (decomp keeps its own); an
- *   emitted particle is added by the rank that owns its position, and every rank counts its
- *   id. */
+ *   emitted or inflowing particle is added by the rank that owns its position, and every
+ *   rank counts its id.
+ * - An inlet lets in whole lattice layers, one every spacing / |velocity| seconds: its rate
+ *   follows from its face, its spacing and its speed, and the layers stay one spacing apart
+ *   whatever the step. */
 #ifndef SPH_BUILD_H
 #define SPH_BUILD_H
 
@@ -30,6 +34,9 @@ sph_status build_blocks(sph_sim *sim, build_eos_inverse density_of);
 sph_status build_walls(sph_sim *sim);
 /* Emitted particles due by time t. */
 sph_status build_emit(sph_sim *sim, double t);
+/* The inlets' lattice layers due by time t (boundary.inlets); the mass and energy let in
+ * into sim->stats (inflow_mass, inflow_energy), the same on every rank. */
+sph_status build_inlets(sph_sim *sim, double t);
 
 #ifdef __cplusplus
 }

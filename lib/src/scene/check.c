@@ -146,6 +146,12 @@ static void derive_speeds(scene *s, const scene_priv *pv)
         vmax = sqrt(vv) > vmax ? sqrt(vv) : vmax;
         hmax = top > hmax ? top : hmax;
     }
+    for (int k = 0; k < s->ninlets; k++) { /* an inlet's fluid enters at its speed */
+        double vv = 0.0;
+        for (int a = 0; a < s->dim; a++)
+            vv += s->inlets[k].velocity[a] * s->inlets[k].velocity[a];
+        vmax = sqrt(vv) > vmax ? sqrt(vv) : vmax;
+    }
     double vff = sqrt(2.0 * g * hmax);
     /* The speed check's reference adds what the scheduled forces can give over the run
      * (|a| times the part of their window before run.end_time): a pushed block is fast on
@@ -287,12 +293,82 @@ static sph_status check_fluid(const scene *s, const scene_priv *pv, sph_error *e
                              " (use a negative stop for never)", err)))
             return st;
     }
-    if (s->nblocks + s->nemitters == 0) {
+    if (s->nblocks + s->nemitters + s->ninlets == 0) {
         int sec = find_section("fluid");
         prov pp = {SRC_FILE, pv->section_line[sec] ? pv->section_line[sec] : 1};
         return fail_at(s, &pp, "fluid.blocks", err,
-                       "the scene has no fluid: give at least one block (fluid.blocks) or "
-                       "emitter (fluid.emitters)");
+                       "the scene has no fluid: give at least one block (fluid.blocks), "
+                       "emitter (fluid.emitters) or inlet (boundary.inlets)");
+    }
+    return SPH_OK;
+}
+
+/* Inlets: a face flat along one axis, inside the domain, holding lattice points, with the
+ * velocity along that axis; the first layer inside the domain. Outlets: a face of the
+ * scene's dimension, each once. */
+static sph_status check_open(const scene *s, const scene_priv *pv, sph_error *err)
+{
+    char path[128], x[40];
+    for (int k = 0; k < s->ninlets; k++) {
+        const scene_inlet *in = &s->inlets[k];
+        const prov *plo = &pv->item[LIST_INLETS][k][find_item_key(&inlet_list, "lo")];
+        const prov *pvel = &pv->item[LIST_INLETS][k][find_item_key(&inlet_list, "velocity")];
+        const double sp = in->spacing > 0.0 ? in->spacing : s->spacing;
+        int axis = -1, flat = 0;
+        for (int a = 0; a < s->dim; a++)
+            if (in->box.lo[a] == in->box.hi[a]) {
+                axis = a;
+                flat++;
+            }
+        snprintf(path, sizeof path, "boundary.inlets.%d.lo", k);
+        if (flat != 1)
+            return fail_at(s, plo, path, err,
+                           "the inlet's face must be flat along exactly one axis (lo and hi "
+                           "equal there, the flow axis); here %d axes are",
+                           flat);
+        for (int a = 0; a < s->dim; a++) {
+            if (in->box.lo[a] < s->domain.lo[a] || in->box.hi[a] > s->domain.hi[a] ||
+                in->box.lo[a] > in->box.hi[a])
+                return fail_at(s, plo, path, err,
+                               "component %c: the inlet's face [lo, hi] must lie inside the "
+                               "domain with lo <= hi",
+                               axis_name[a]);
+            if (a != axis && floor((in->box.hi[a] - in->box.lo[a]) / sp + 1e-9) < 1.0) {
+                fmt_num(x, sizeof x, sp);
+                return fail_at(s, plo, path, err,
+                               "component %c: the inlet's face is narrower than its spacing "
+                               "%s m: it holds no lattice point",
+                               axis_name[a], x);
+            }
+        }
+        snprintf(path, sizeof path, "boundary.inlets.%d.velocity", k);
+        for (int a = 0; a < s->dim; a++)
+            if ((a == axis) != (in->velocity[a] != 0.0))
+                return fail_at(s, pvel, path, err,
+                               "the velocity must be along the flow axis %c (the face's "
+                               "normal), non-zero there and zero across it",
+                               axis_name[axis]);
+        const double first = in->box.lo[axis] + (in->velocity[axis] > 0 ? 0.5 : -0.5) * sp;
+        if (first <= s->domain.lo[axis] || first >= s->domain.hi[axis])
+            return fail_at(s, pvel, path, err,
+                           "the first layer (half a spacing from the face, downstream) lies "
+                           "outside the domain: the velocity points out of it");
+        if (in->stop >= 0.0) {
+            sph_status st = check_stop(s, pv, &inlet_list, "boundary.inlets", k, in->start,
+                                       in->stop, " (use a negative stop for never)", err);
+            if (st)
+                return st;
+        }
+    }
+    for (int k = 0; k < s->noutlets; k++) {
+        const prov *pf = &pv->item[LIST_OUTLETS][k][find_item_key(&outlet_list, "face")];
+        snprintf(path, sizeof path, "boundary.outlets.%d.face", k);
+        if (s->outlets[k].face / 2 >= s->dim)
+            return fail_at(s, pf, path, err, "a %dD scene has no %c face", s->dim,
+                           axis_name[s->outlets[k].face / 2]);
+        for (int j = 0; j < k; j++)
+            if (s->outlets[j].face == s->outlets[k].face)
+                return fail_at(s, pf, path, err, "the face is already boundary.outlets.%d", j);
     }
     return SPH_OK;
 }
@@ -327,6 +403,8 @@ sph_status scene_finalize(scene *s, sph_error *err)
                             err)))
             return st;
     derive_lengths(s, pv);
+    if ((st = check_open(s, pv, err)))
+        return st;
     if ((st = check_obstacles_have_particles(s, pv, err)))
         return st;
     derive_speeds(s, pv);

@@ -103,6 +103,38 @@ static const key_def force_keys[] = {
      .doc = "active until this time (exclusive); must be above start", AT(scene_force, stop)},
 };
 
+static const char *const face_names[] = {"x-", "x+", "y-", "y+", "z-", "z+", NULL};
+
+static const key_def inlet_keys[] = {
+    {.path = "lo", .type = KT_VEC, .flags = KF_REQ, .unit = "m",
+     .doc = "one corner of the inlet's face (inside the domain); lo and hi are equal along "
+            "the flow axis, the face's normal",
+     AT(scene_inlet, box.lo)},
+    {.path = "hi", .type = KT_VEC, .flags = KF_REQ, .unit = "m",
+     .doc = "the other corner (above lo across the flow)", AT(scene_inlet, box.hi)},
+    {.path = "velocity", .type = KT_VEC, .flags = KF_REQ, .unit = "m/s",
+     .doc = "inflow velocity, along the flow axis (its only non-zero component); a lattice "
+            "layer enters every spacing / |velocity| seconds, so the rate is the face's "
+            "lattice points times |velocity| / spacing",
+     AT(scene_inlet, velocity)},
+    {.path = "spacing", .type = KT_DOUBLE, .def = "0", GE(0), .unit = "m",
+     .doc = "lattice spacing of the entering particles; 0 = fluid.spacing",
+     AT(scene_inlet, spacing)},
+    {.path = "start", .type = KT_DOUBLE, .def = "0", GE(0), .unit = "s",
+     .doc = "time the first layer enters", AT(scene_inlet, start)},
+    {.path = "stop", .type = KT_DOUBLE, .def = "-1", .unit = "s",
+     .doc = "time after which no layer enters (after start); negative = never",
+     AT(scene_inlet, stop)},
+};
+
+static const key_def outlet_keys[] = {
+    {.path = "face", .type = KT_ENUM, .flags = KF_REQ, .names = face_names,
+     .names_what = "domain face",
+     .doc = "the domain face particles leave through: they are removed when they cross it "
+            "(no box wall and no wall particles there), their mass and energy logged",
+     AT(scene_outlet, face)},
+};
+
 #define NKEYS(a) ((int)(sizeof a / sizeof a[0]))
 
 const list_def plane_list = {LIST_PLANES, "wall plane", plane_keys, NKEYS(plane_keys),
@@ -121,6 +153,12 @@ const list_def force_list = {LIST_FORCES, "force", force_keys, NKEYS(force_keys)
 const list_def obstacle_list = {LIST_OBSTACLES, "obstacle", obstacle_keys,
                                 NKEYS(obstacle_keys), offsetof(scene, obstacles),
                                 offsetof(scene, nobstacles), sizeof(scene_box)};
+const list_def inlet_list = {LIST_INLETS, "inlet", inlet_keys, NKEYS(inlet_keys),
+                             offsetof(scene, inlets), offsetof(scene, ninlets),
+                             sizeof(scene_inlet)};
+const list_def outlet_list = {LIST_OUTLETS, "outlet", outlet_keys, NKEYS(outlet_keys),
+                              offsetof(scene, outlets), offsetof(scene, noutlets),
+                              sizeof(scene_outlet)};
 
 /* The order here is the order of the dump and of the README. */
 const section_def sections[] = {
@@ -131,7 +169,8 @@ const section_def sections[] = {
     {"kernel", "smoothing length and the kernel of each sum"},
     {"physics", "which terms the model uses, gravity and scheduled forces"},
     {"scheme", "the SPH scheme: the seed's graphics scheme or the weakly-compressible one"},
-    {"boundary", "boundary particles (wall layers outside the walled domain faces, obstacles)"},
+    {"boundary", "boundary particles (wall layers outside the walled domain faces, obstacles), "
+                 "inlets and outlets"},
     {"energy", "reference of the potential energy"},
     {"integrator", "time integration"},
     {"run", "run length"},
@@ -282,6 +321,11 @@ const key_def top_keys[] = {
     {.path = "boundary.obstacles", .type = KT_LIST, .list = &obstacle_list,
      .doc = "solid boxes filled with wall particles at fluid.spacing, each {lo, hi}; fluid "
             "lattice points inside them are left out"},
+    {.path = "boundary.inlets", .type = KT_LIST, .list = &inlet_list,
+     .doc = "velocity inlets, each {lo, hi, velocity, spacing, start, stop}: lattice layers "
+            "of fluid enter through a face at a set speed"},
+    {.path = "boundary.outlets", .type = KT_LIST, .list = &outlet_list,
+     .doc = "outlets, each {face}: particles crossing that domain face leave the run"},
 
     {.path = "energy.floor_point", .type = KT_VEC, .flags = KF_DERIVED, .unit = "m",
      .def_doc = "domain.lo",

@@ -74,6 +74,18 @@ typedef struct scene_emitter { /* adds particles on a lattice in `box` at `rate`
     double start, stop; /* s; stop < 0 = never */
 } scene_emitter;
 
+/* Open boundaries (boundary.inlets, boundary.outlets). */
+typedef struct scene_inlet { /* a velocity inlet: whole lattice layers enter at the speed */
+    scene_box box;           /* the inlet's face: lo == hi along the flow axis */
+    double spacing;          /* m; 0 = fluid.spacing */
+    double velocity[3];      /* m/s, along the flow axis, non-zero */
+    double start, stop;      /* s; stop < 0 = never */
+} scene_inlet;
+
+typedef struct scene_outlet { /* a domain face through which particles leave */
+    int face;                 /* 0..5: x-, x+, y-, y+, z-, z+ (axis face / 2, upper face % 2) */
+} scene_outlet;
+
 typedef struct scene_force { /* a scheduled body acceleration, added to gravity */
     double accel[3];         /* m/s^2 */
     double start, stop;      /* s; active for start <= t < stop */
@@ -160,6 +172,10 @@ typedef struct scene {
     int wall_layers;                     /* boundary.layers; 0 = derived from the support */
     int nobstacles;
     scene_box obstacles[SCENE_MAX_ITEMS]; /* boundary.obstacles: solid boxes of wall particles */
+    int ninlets;
+    scene_inlet inlets[SCENE_MAX_ITEMS];   /* boundary.inlets */
+    int noutlets;
+    scene_outlet outlets[SCENE_MAX_ITEMS]; /* boundary.outlets */
 
     int clamp_pressure; /* fluid.clamp_negative_pressure: p = max(0, k (rho - rho_0)) */
 

@@ -4,6 +4,7 @@
 #include "base/exact_sum.h"
 #include "step/energy.h"
 
+#include <stdlib.h>
 #include <string.h>
 
 /* All walls on one particle; returns 1 if any wall acted. */
@@ -14,9 +15,8 @@ static int boundary_particle(const sph_sim *sim, double *x, double *v, double *v
     int hit = 0;
     if (sc->box_walls) {
         for (int k = 0; k < dim; k++) {
-            /* The open face is the one gravity points away from. */
-            int open_hi = sc->box_open_top && sim->model.zhat[k] > 0.5;
-            int open_lo = sc->box_open_top && sim->model.zhat[k] < -0.5;
+            /* No wall on the open top nor on an outlet. */
+            const int open_lo = sim->model.face_open[k][0], open_hi = sim->model.face_open[k][1];
             double n[3] = {0, 0, 0};
             if (!open_lo && x[k] < sc->domain.lo[k]) {
                 x[k] = sc->domain.lo[k];
@@ -70,4 +70,98 @@ double boundary_apply(sph_sim *sim)
             loss[i] = before - energy_particle(sim, i, vi);
     }
     return exact_sum(loss, n);
+}
+
+void boundary_outflow(sph_sim *sim)
+{
+    sim->stats.outflow_mass = sim->stats.outflow_energy = 0.0;
+    const scene *sc = &sim->sc;
+    if (sc->noutlets == 0)
+        return;
+    fields_registry *r = &sim->reg;
+    const size_t n = r->n;
+    const int dim = sc->dim;
+    const double *x = fields_data(r, sim->f.pos), *v = fields_data(r, sim->f.vel);
+    const double *m = fields_data(r, sim->f.mass);
+    const uint8_t *wall = sim->f.wall >= 0 ? fields_data(r, sim->f.wall) : NULL;
+    unsigned char *keep = malloc(n ? n : 1);
+    double *buf = malloc(2 * (n ? n : 1) * sizeof *buf);
+    size_t gone = 0;
+    if (keep && buf) {
+#pragma omp parallel for reduction(+ : gone) schedule(static) if(n >= SPH_PAR_MIN)
+        for (size_t i = 0; i < n; i++) {
+            int out = 0;
+            for (int o = 0; o < sc->noutlets && !(wall && wall[i]); o++) {
+                const int a = sc->outlets[o].face / 2, upper = sc->outlets[o].face % 2;
+                const double xa = x[i * (size_t)dim + (size_t)a];
+                out |= upper ? xa > sc->domain.hi[a] : xa < sc->domain.lo[a];
+            }
+            keep[i] = (unsigned char)!out;
+            buf[i] = out ? m[i] : 0.0;
+            buf[n + i] = out ? energy_particle(sim, i, v + i * (size_t)dim) : 0.0;
+            gone += (size_t)out;
+        }
+    }
+    /* collective: every rank sums, even one short of memory (no terms) */
+    const size_t terms = keep && buf ? n : 0;
+    sim->stats.outflow_mass = exact_sum(terms ? buf : NULL, terms);
+    sim->stats.outflow_energy = exact_sum(terms ? buf + n : NULL, terms);
+    if (gone > 0)
+        fields_compact(r, keep);
+    free(buf);
+    free(keep);
+}
+
+/* The buffer of inlet q: the particles across its face (within its transverse extent) and
+ * less than one kernel support downstream of it. */
+static int in_inlet_buffer(const sph_sim *sim, const scene_inlet *in, const double *x)
+{
+    const int dim = sim->sc.dim;
+    int axis = 0;
+    for (int a = 0; a < dim; a++)
+        if (in->box.lo[a] == in->box.hi[a])
+            axis = a;
+    const double d = (x[axis] - in->box.lo[axis]) * (in->velocity[axis] > 0 ? 1.0 : -1.0);
+    if (!(d >= 0.0 && d < sim->model.support))
+        return 0;
+    for (int a = 0; a < dim; a++)
+        if (a != axis && (x[a] < in->box.lo[a] || x[a] > in->box.hi[a]))
+            return 0;
+    return 1;
+}
+
+void boundary_inlet_buffer(sph_sim *sim)
+{
+    const scene *sc = &sim->sc;
+    if (sc->ninlets == 0)
+        return;
+    fields_registry *r = &sim->reg;
+    const size_t n = r->n;
+    const int dim = sc->dim;
+    const double *x = fields_data(r, sim->f.pos);
+    double *v = fields_data(r, sim->f.vel);
+    double *vh = sim->f.vel_aux >= 0 ? fields_data(r, sim->f.vel_aux) : NULL;
+    const uint8_t *wall = sim->f.wall >= 0 ? fields_data(r, sim->f.wall) : NULL;
+    double *work = r->scratch; /* one double per particle fits: scratch >= n * 8 */
+#pragma omp parallel for schedule(static) if(n >= SPH_PAR_MIN)
+    for (size_t i = 0; i < n; i++) {
+        work[i] = 0.0;
+        if (wall && wall[i])
+            continue;
+        for (int q = 0; q < sc->ninlets; q++) {
+            const scene_inlet *in = &sc->inlets[q];
+            if (!in_inlet_buffer(sim, in, x + i * (size_t)dim))
+                continue;
+            double *vi = v + i * (size_t)dim;
+            const double before = energy_particle(sim, i, vi);
+            for (int k = 0; k < dim; k++) {
+                vi[k] = in->velocity[k];
+                if (vh)
+                    vh[i * (size_t)dim + k] = in->velocity[k];
+            }
+            work[i] = energy_particle(sim, i, vi) - before;
+            break;
+        }
+    }
+    sim->stats.inflow_energy += exact_sum(work, n);
 }

@@ -126,8 +126,7 @@ static sph_status check_state(sph_sim *sim, const char **key)
             double xi = x[i * (size_t)dim + k], vi = v[i * (size_t)dim + k];
             finite &= isfinite(xi) && isfinite(vi);
             vv += vi * vi;
-            int open_hi = sc->box_open_top && sim->model.zhat[k] > 0.5;
-            int open_lo = sc->box_open_top && sim->model.zhat[k] < -0.5;
+            const int open_lo = sim->model.face_open[k][0], open_hi = sim->model.face_open[k][1];
             /* An open face lets splashes out, but not without end: a particle ten times the
              * domain's extent beyond it has left for good (a blow-up upward). */
             const double ext = 10.0 * (sc->domain.hi[k] - sc->domain.lo[k]);

@@ -1,0 +1,18 @@
+# expect: bad_inlet_narrow.yaml:16: key 'boundary.inlets.0.lo': component y: the inlet's face is narrower than its spacing 0.1 m
+scene:
+  name: bad
+  dimension: 2
+domain:
+  lo: [0, 0]
+  hi: [1, 1]
+fluid:
+  spacing: 0.1
+  blocks:
+    - {lo: [0, 0], hi: [0.5, 0.5]}
+run:
+  end_time: 1
+boundary:
+  inlets:
+    - lo: [0, 0.1]
+      hi: [0, 0.15]
+      velocity: [1, 0]
