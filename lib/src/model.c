@@ -352,15 +352,33 @@ sph_status model_setup_kernels(sph_sim *sim)
     return SPH_OK;
 }
 
+/* The time function of a scheduled force at t (its window checked by the caller). */
+static double force_factor(const scene_force *f, double t)
+{
+    const double s = t - f->start;
+    switch (f->kind) {
+    case FORCE_SINE:
+        return sin(2.0 * M_PI * f->frequency * s + f->phase);
+    case FORCE_RAMP:
+        return s < f->ramp_time ? s / f->ramp_time : 1.0;
+    default:
+        return 1.0;
+    }
+}
+
 void model_body_forces(sph_sim *sim)
 {
     const scene *sc = &sim->sc;
-    for (int k = 0; k < 3; k++) {
+    const double t = sim->clock.time;
+    for (int k = 0; k < 3; k++)
         sim->model.fsched[k] = 0.0;
-        for (int f = 0; f < sc->nforces; f++)
-            if (sim->clock.time >= sc->forces[f].start && sim->clock.time < sc->forces[f].stop)
-                sim->model.fsched[k] += sc->forces[f].accel[k];
+    for (int f = 0; f < sc->nforces; f++)
+        if (t >= sc->forces[f].start && t < sc->forces[f].stop) {
+            const double c = force_factor(&sc->forces[f], t);
+            for (int k = 0; k < 3; k++)
+                sim->model.fsched[k] += c * sc->forces[f].accel[k];
+        }
+    for (int k = 0; k < 3; k++)
         sim->model.fext[k] = sc->gravity[k] + sim->model.fsched[k];
-    }
 }
 

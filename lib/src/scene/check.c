@@ -394,10 +394,23 @@ sph_status scene_finalize(scene *s, sph_error *err)
     if ((st = check_required(s, pv, s->file, err)) || (st = check_domain(s, pv, err)) ||
         (st = normalise_planes(s, pv, err)) || (st = check_fluid(s, pv, err)))
         return st;
-    for (int k = 0; k < s->nforces; k++)
-        if ((st = check_stop(s, pv, &force_list, "physics.forces", k, s->forces[k].start,
-                             s->forces[k].stop, "", err)))
+    for (int k = 0; k < s->nforces; k++) {
+        const scene_force *f = &s->forces[k];
+        char path[128];
+        if ((st = check_stop(s, pv, &force_list, "physics.forces", k, f->start, f->stop, "",
+                             err)))
             return st;
+        if (f->kind == FORCE_SINE && !(f->frequency > 0.0)) {
+            snprintf(path, sizeof path, "physics.forces.%d.frequency", k);
+            return fail_at(s, &pv->item[LIST_FORCES][k][find_item_key(&force_list, "kind")],
+                           path, err, "a sine force needs a frequency above 0");
+        }
+        if (f->kind == FORCE_RAMP && !(f->ramp_time > 0.0)) {
+            snprintf(path, sizeof path, "physics.forces.%d.ramp_time", k);
+            return fail_at(s, &pv->item[LIST_FORCES][k][find_item_key(&force_list, "kind")],
+                           path, err, "a ramp force needs a ramp_time above 0");
+        }
+    }
     for (int k = 0; k < s->nobstacles; k++)
         if ((st = check_box(s, pv, &obstacle_list, "boundary.obstacles", k, &s->obstacles[k],
                             err)))

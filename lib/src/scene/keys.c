@@ -94,6 +94,10 @@ static const key_def emitter_keys[] = {
      .doc = "time the emitter stops (after start); negative = never", AT(scene_emitter, stop)},
 };
 
+static const char *const force_kind_names[] = {"constant", "sine", "ramp", NULL};
+_Static_assert(sizeof force_kind_names / sizeof force_kind_names[0] == FORCE_KIND_COUNT + 1,
+               "force kinds");
+
 static const key_def force_keys[] = {
     {.path = "accel", .type = KT_VEC, .flags = KF_REQ, .unit = "m/s^2",
      .doc = "body acceleration added to gravity while active", AT(scene_force, accel)},
@@ -101,6 +105,18 @@ static const key_def force_keys[] = {
      .doc = "active from this time (inclusive)", AT(scene_force, start)},
     {.path = "stop", .type = KT_DOUBLE, .flags = KF_REQ, .unit = "s",
      .doc = "active until this time (exclusive); must be above start", AT(scene_force, stop)},
+    {.path = "kind", .type = KT_ENUM, .def = "constant", .names = force_kind_names,
+     .names_what = "force time function",
+     .doc = "constant: accel; sine: accel sin(2 pi frequency (t - start) + phase) (a tank "
+            "shaken sideways is this force in the tank's frame); ramp: accel min(1, (t - "
+            "start) / ramp_time). Held over each step at its value at the step's start",
+     AT(scene_force, kind)},
+    {.path = "frequency", .type = KT_DOUBLE, .def = "0", GE(0), .unit = "Hz",
+     .doc = "sine: the frequency (> 0 for a sine)", AT(scene_force, frequency)},
+    {.path = "phase", .type = KT_DOUBLE, .def = "0", .unit = "rad",
+     .doc = "sine: the phase at start", AT(scene_force, phase)},
+    {.path = "ramp_time", .type = KT_DOUBLE, .def = "0", GE(0), .unit = "s",
+     .doc = "ramp: the time to full accel (> 0 for a ramp)", AT(scene_force, ramp_time)},
 };
 
 static const char *const face_names[] = {"x-", "x+", "y-", "y+", "z-", "z+", NULL};

@@ -86,9 +86,20 @@ typedef struct scene_outlet { /* a domain face through which particles leave */
     int face;                 /* 0..5: x-, x+, y-, y+, z-, z+ (axis face / 2, upper face % 2) */
 } scene_outlet;
 
+typedef enum scene_force_kind {
+    FORCE_CONSTANT = 0, /* "constant": accel */
+    FORCE_SINE,         /* "sine": accel sin(2 pi frequency (t - start) + phase) */
+    FORCE_RAMP,         /* "ramp": accel min(1, (t - start) / ramp_time) */
+    FORCE_KIND_COUNT
+} scene_force_kind;
+
 typedef struct scene_force { /* a scheduled body acceleration, added to gravity */
-    double accel[3];         /* m/s^2 */
+    double accel[3];         /* m/s^2: the amplitude of the time function */
     double start, stop;      /* s; active for start <= t < stop */
+    int kind;                /* scene_force_kind */
+    double frequency;        /* Hz (sine) */
+    double phase;            /* rad (sine) */
+    double ramp_time;        /* s (ramp) */
 } scene_force;
 
 typedef struct scene {
