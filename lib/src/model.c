@@ -18,6 +18,7 @@
 #include <unistd.h>
 
 #include "integrators/integrator.h"
+#include "measure/probes.h"
 #include "particles/build.h"
 #include "physics/neighbours.h"
 #include "schemes/scheme.h"
@@ -288,6 +289,8 @@ sph_status model_register_fields(sph_sim *sim)
         ok = add_field(sim, &sim->f.nbr, "neighbours", "1", FIELD_I64, 1, FIELD_SORT | FIELD_OUTPUT);
     if (ok)
         ok = sim->integ->register_fields(sim);
+    if (ok && probes_register_fields(sim) != SPH_OK) /* the probes' fields, when any */
+        return SPH_ERR_RUNTIME;
     if (ok && sim->f.alpha >= 0 && !want_output(sc, "alpha"))
         sim->reg.f[sim->f.alpha].flags &= ~(unsigned)FIELD_OUTPUT;
     if (!ok)

@@ -28,6 +28,7 @@
 #include "io/checkpoint.h"
 #include "io/files.h"
 #include "io/rundir.h"
+#include "measure/probes.h"
 #include "model.h"
 #include "particles/build.h"
 #include "schemes/scheme.h"
@@ -62,6 +63,7 @@ void sph_sim_destroy(sph_sim *sim)
     if (!sim)
         return;
     io_energy_close(&sim->out.log);
+    probes_free(sim);
     io_series_free(&sim->out.series);
     cells_free(&sim->grid);
     fields_free(&sim->reg);
@@ -198,6 +200,10 @@ static sph_status start_outputs(sph_sim *sim, int restart)
     if (restart)
         sim->out.last_snapshot_step = sim->clock.step;
     sim->wall_start = now_seconds();
+    /* the probes' file, and a fresh run's row of time 0 (before the snapshot of step 0,
+     * which holds the flow probes' reference positions) */
+    if ((st = probes_start(sim, restart)) != SPH_OK)
+        return st;
     if (!restart) {
         if ((st = comm_agree(checkpoint_log_line(sim), &sim->err)) != SPH_OK)
             return st;
@@ -407,6 +413,8 @@ sph_status sph_sim_step(sph_sim *sim)
     sim->timer[SIM_T_OBSERVE] += td - tc;
     if (st != SPH_OK)
         return st;
+    if ((st = probes_after_step(sim)) != SPH_OK) /* a row of the probes' CSV when due */
+        return st;
     if ((st = control_step(sim, checkpoint_due(sim))) != SPH_OK)
         return st;
     sim->timer[SIM_T_OUTPUT] += now_seconds() - td;
@@ -426,6 +434,7 @@ sph_status sph_sim_finish(sph_sim *sim)
     if (sim->initialised && sim->out.opt.write_outputs && sim->out.last_snapshot_step != sim->clock.step)
         st = checkpoint_write(sim);
     io_energy_close(&sim->out.log);
+    probes_close(sim);
     return st;
 }
 

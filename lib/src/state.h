@@ -63,6 +63,7 @@ typedef struct particle_fields {
     int wall;      /* 1 = wall particle (boundary particles), else 0 */
     int drho;      /* continuity: d rho / dt */
     int drho_kick; /* continuity, one-stage integrators: its rate along the kick */
+    int solid;     /* wall particles: 0 = the container's walls, k = boundary.obstacles k-1 */
 } particle_fields;
 
 /* What the scene runs, chosen once at init. */
@@ -163,6 +164,8 @@ struct sph_sim {
     double wall_start; /* seconds */
     double wall_step;  /* seconds of the last step */
     double timer[SIM_T_COUNT];
+
+    void *probes; /* measure/probes: its state, NULL when the scene declares no probe */
 };
 
 #ifdef __cplusplus

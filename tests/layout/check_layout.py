@@ -31,7 +31,8 @@ LAYERS = [
     (5, "schemes/"),
     (6, "step/"),
     (7, "integrators/"),
-    (8, "particles/build"), (8, "io/checkpoint"),
+    (2, "io/probe_log"),
+    (8, "particles/build"), (8, "io/checkpoint"), (8, "measure/"),
     (9, "model"),
     (10, "sim"),
 ]

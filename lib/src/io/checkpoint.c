@@ -13,6 +13,7 @@
 #include "io/files.h"
 #include "io/rundir.h"
 #include "integrators/integrator.h"
+#include "measure/probes.h"
 #include "scene/scene.h"
 #include "step/rates.h"
 
@@ -69,6 +70,7 @@ static void fill_meta(sph_sim *sim, io_meta *m, int is_checkpoint)
     io_meta_put_d(m, "energy_check_reference", &sim->eref.energy_ref, 1);
     io_meta_put_d(m, "mass0", &sim->model.mass0, 1);
     io_meta_put_d(m, "next_output_time", &sim->out.next_output_time, 1);
+    probes_save(sim, m); /* the probes' schedule, when the scene has probes */
     io_meta_put_d(m, "smoothing_length", &sim->model.kd.h, 1);
     io_meta_put_d(m, "kernel_support", &sim->model.kd.support, 1);
     io_meta_put_d(m, "rest_density", &sim->sc.rest_density, 1);
@@ -468,6 +470,7 @@ sph_status checkpoint_restore(sph_sim *sim, const char *path)
             sim->model.mass0 = a->d[0];
         if ((a = io_meta_get(m, "next_output_time")))
             sim->out.next_output_time = a->d[0];
+        probes_restore(sim, m);
         if (sim->integ->restore) /* the integrator's own restart state */
             st = sim->integ->restore(sim, m, path);
     }

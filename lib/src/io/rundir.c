@@ -47,8 +47,8 @@ static void list_free(name_list *l)
 /* The part of a series file's name after "<name>": "_energy.csv", ".xdmf", ... */
 static int is_series_suffix(const char *rest, int *marks_run)
 {
-    static const char *const run_files[] = {".xdmf", "_energy.csv"};
-    for (int i = 0; i < 2; i++)
+    static const char *const run_files[] = {".xdmf", "_energy.csv", "_probes.csv"};
+    for (int i = 0; i < 3; i++)
         if (strcmp(rest, run_files[i]) == 0) {
             *marks_run = 1;
             return 1;

@@ -153,6 +153,10 @@ sph_status build_walls(sph_sim *sim)
             lattice_point(&sc->obstacles[o], sp, dim, nper, q, x);
             if ((st = append_particle(sim, x, zero, sim->model.mass0)) == SPH_OK)
                 ((uint8_t *)fields_data(&sim->reg, sim->f.wall))[sim->reg.n - 1] = 1;
+            /* which solid the particle belongs to (0: the container walls), when a
+             * measurement needs it */
+            if (st == SPH_OK && sim->f.solid >= 0)
+                ((int64_t *)fields_data(&sim->reg, sim->f.solid))[sim->reg.n - 1] = o + 1;
         }
     }
     return st;

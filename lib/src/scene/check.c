@@ -297,6 +297,88 @@ static sph_status check_fluid(const scene *s, const scene_priv *pv, sph_error *e
     return SPH_OK;
 }
 
+/* probes.list: unique names, points inside the domain, a gauge of some length, a flow
+ * plane's normal (normalised here, idempotently), a force on an obstacle that exists and is
+ * made of wall particles. */
+static sph_status probe_inside(const scene *s, const scene_priv *pv, int k, const char *key,
+                               const double *x, sph_error *err)
+{
+    char path[128], v[128];
+    const prov *pp = &pv->item[LIST_PROBES][k][find_item_key(&probe_list, key)];
+    for (int a = 0; a < s->dim; a++) {
+        const double tol = 1e-9 * (s->domain.hi[a] - s->domain.lo[a]);
+        if (!(x[a] >= s->domain.lo[a] - tol && x[a] <= s->domain.hi[a] + tol)) {
+            snprintf(path, sizeof path, "probes.list.%d.%s", k, key);
+            fmt_vec(v, sizeof v, x, s->dim);
+            return fail_at(s, pp, path, err, "%s lies outside the domain (component %c)", v,
+                           axis_name[a]);
+        }
+    }
+    return SPH_OK;
+}
+
+static sph_status check_probes(scene *s, const scene_priv *pv, sph_error *err)
+{
+    char path[128];
+    sph_status st;
+    for (int k = 0; k < s->nprobes; k++) {
+        scene_probe *q = &s->probes[k];
+        const prov *item = &pv->item[LIST_PROBES][k][find_item_key(&probe_list, "name")];
+        for (int j = 0; j < k; j++)
+            if (strcmp(s->probes[j].name, q->name) == 0) {
+                snprintf(path, sizeof path, "probes.list.%d.name", k);
+                return fail_at(s, item, path, err, "the name '%s' is taken by probes.list.%d",
+                               q->name, j);
+            }
+        if (q->kind != PROBE_FORCE && (st = probe_inside(s, pv, k, "point", q->point, err)))
+            return st;
+        if (q->kind == PROBE_GAUGE) {
+            if ((st = probe_inside(s, pv, k, "end", q->end, err)))
+                return st;
+            double len2 = 0.0;
+            for (int a = 0; a < s->dim; a++)
+                len2 += (q->end[a] - q->point[a]) * (q->end[a] - q->point[a]);
+            snprintf(path, sizeof path, "probes.list.%d.end", k);
+            const prov *pe = &pv->item[LIST_PROBES][k][find_item_key(&probe_list, "end")];
+            if (!(len2 > 0.0))
+                return fail_at(s, pe, path, err, "the gauge has zero length (end = point)");
+            if (sqrt(len2) / (0.25 * s->spacing) > PROBE_MAX_GAUGE_POINTS)
+                return fail_at(s, pe, path, err,
+                               "the gauge is longer than %d quarter spacings (fluid.spacing)",
+                               PROBE_MAX_GAUGE_POINTS);
+        }
+        if (q->kind == PROBE_FLOW) {
+            double len2 = 0.0;
+            for (int a = 0; a < s->dim; a++)
+                len2 += q->normal[a] * q->normal[a];
+            if (!(len2 > 0.0)) {
+                snprintf(path, sizeof path, "probes.list.%d.normal", k);
+                return fail_at(s, &pv->item[LIST_PROBES][k][find_item_key(&probe_list, "normal")],
+                               path, err, "a flow probe needs a normal of non-zero length");
+            }
+            if (fabs(sqrt(len2) - 1.0) > 4e-16)
+                for (int a = 0; a < s->dim; a++)
+                    q->normal[a] /= sqrt(len2);
+        }
+        if (q->kind == PROBE_FORCE) {
+            snprintf(path, sizeof path, "probes.list.%d.obstacle", k);
+            const prov *po = &pv->item[LIST_PROBES][k][find_item_key(&probe_list, "obstacle")];
+            const prov at_item = {SRC_FILE, pv->item_line[LIST_PROBES][k]};
+            if (po->src == SRC_DEFAULT && at_item.line > 0)
+                po = &at_item; /* the default obstacle 0: name the probe's line */
+            if (s->wall_particles == WALLP_NONE)
+                return fail_at(s, po, path, err,
+                               "a force probe sums over the obstacle's wall particles: set "
+                               "boundary.particles to dynamic or adami");
+            if (q->obstacle >= s->nobstacles)
+                return fail_at(s, po, path, err,
+                               "obstacle %d does not exist (boundary.obstacles has %d)",
+                               q->obstacle, s->nobstacles);
+        }
+    }
+    return SPH_OK;
+}
+
 /* Derived values, recomputed from what was given so that finalize stays idempotent and
  * follows later overrides. */
 static void derive_lengths(scene *s, const scene_priv *pv)
@@ -327,7 +409,7 @@ sph_status scene_finalize(scene *s, sph_error *err)
                             err)))
             return st;
     derive_lengths(s, pv);
-    if ((st = check_obstacles_have_particles(s, pv, err)))
+    if ((st = check_obstacles_have_particles(s, pv, err)) || (st = check_probes(s, pv, err)))
         return st;
     derive_speeds(s, pv);
     derive_checks(s, pv);

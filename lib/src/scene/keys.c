@@ -138,6 +138,7 @@ const section_def sections[] = {
     {"checks", "failure detection: the run stops with exit 1, naming the step and particle"},
     {"decomposition", "MPI slab decomposition (used when run on more than one rank)"},
     {"output", "snapshot schedule and contents"},
+    {"probes", "measurements while running (points, gauges, forces, flow rates) into NAME_probes.csv"},
 };
 _Static_assert(sizeof sections / sizeof sections[0] == N_SECTIONS, "keys.h: N_SECTIONS");
 
@@ -362,8 +363,53 @@ const key_def top_keys[] = {
      .names_what = "output field", .def_doc = "[] (all the model has)",
      .doc = "per-particle fields written to snapshots; empty = all available",
      AT(scene, fields), .off2 = offsetof(scene, nfields)},
+
+    /* probes.* (measure/probes): the item table follows the top table */
+    {.path = "probes.interval", .type = KT_DOUBLE, .def = "0", GE(0), .unit = "s",
+     .doc = "simulated time between rows of NAME_probes.csv, independent of output.interval; "
+            "0 = every step",
+     AT(scene, probes_interval)},
+    {.path = "probes.list", .type = KT_LIST, .list = &probe_list,
+     .doc = "the probes, each {name, kind, ...}; one CSV column per quantity, named "
+            "NAME.QUANTITY[UNIT]"},
 };
 _Static_assert(sizeof top_keys / sizeof top_keys[0] == N_TOP, "keys.h: N_TOP");
+
+static const char *const probe_kind_names[] = {"point", "gauge", "force", "flow", NULL};
+_Static_assert(sizeof probe_kind_names / sizeof probe_kind_names[0] == PROBE_KIND_COUNT + 1,
+               "probe kinds");
+
+static const key_def probe_keys[] = {
+    {.path = "name", .type = KT_STRING, .flags = KF_REQ | KF_STEM,
+     .doc = "the probe's name, the prefix of its CSV columns; unique", AT(scene_probe, name)},
+    {.path = "kind", .type = KT_ENUM, .flags = KF_REQ, .names = probe_kind_names,
+     .names_what = "probe kind",
+     .doc = "point: pressure, density and velocity at `point` (Shepard-corrected kernel "
+            "interpolation over the fluid); gauge: free-surface level along `point` -> `end`; "
+            "force: force and moment of the fluid on boundary.obstacles.`obstacle`; flow: mass "
+            "flow rate through the plane (`point`, `normal`)",
+     AT(scene_probe, kind)},
+    {.path = "point", .type = KT_VEC, ZERO_VEC, .unit = "m",
+     .doc = "point: where; gauge: the start; flow: a point of the plane; force: the centre of "
+            "the moment",
+     AT(scene_probe, point)},
+    {.path = "end", .type = KT_VEC, ZERO_VEC, .unit = "m",
+     .doc = "gauge: the end of its line (the level is sought from point towards end)",
+     AT(scene_probe, end)},
+    {.path = "normal", .type = KT_VEC, ZERO_VEC, .unit = "1",
+     .doc = "flow: the plane's normal; mass crossing along it counts positive", AT(scene_probe, normal)},
+    {.path = "radius", .type = KT_DOUBLE, .def = "0", GE(0), .unit = "m",
+     .doc = "flow: count only crossings within this distance of point; 0 = the whole plane",
+     AT(scene_probe, radius)},
+    {.path = "obstacle", .type = KT_INT, .def = "0", GE(0), LT(SCENE_MAX_ITEMS),
+     .doc = "force: index of the obstacle in boundary.obstacles (0 = the first)",
+     AT(scene_probe, obstacle)},
+};
+
+const list_def probe_list = {LIST_PROBES, "probe", probe_keys, NKEYS(probe_keys),
+                             offsetof(scene, probes), offsetof(scene, nprobes),
+                             sizeof(scene_probe)};
+_Static_assert(NKEYS(probe_keys) <= MAX_ITEM_KEYS, "keys.h: MAX_ITEM_KEYS");
 
 /* ------------------------------------------------------------------------------------ */
 /* Lookups                                                                                */

@@ -79,15 +79,16 @@ typedef struct section_def {
     const char *doc;
 } section_def;
 
-enum { LIST_PLANES, LIST_BLOCKS, LIST_EMITTERS, LIST_FORCES, LIST_OBSTACLES, N_LISTS };
+enum { LIST_PLANES, LIST_BLOCKS, LIST_EMITTERS, LIST_FORCES, LIST_OBSTACLES, LIST_PROBES, N_LISTS };
 #define MAX_ITEM_KEYS 8
-#define N_TOP 65
-#define N_SECTIONS 14
+#define N_TOP 67
+#define N_SECTIONS 15
 
 /* Keys grouped by section in the order of sections[], the order of the dump and README. */
 extern const key_def top_keys[];
 extern const section_def sections[];
 extern const list_def plane_list, block_list, emitter_list, force_list, obstacle_list;
+extern const list_def probe_list;
 
 /* Enum names as the YAML spells them, indexed by the enum, NULL-terminated. */
 extern const char *const kernel_names[];

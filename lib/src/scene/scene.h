@@ -79,6 +79,28 @@ typedef struct scene_force { /* a scheduled body acceleration, added to gravity 
     double start, stop;      /* s; active for start <= t < stop */
 } scene_force;
 
+/* probes.*: measurements written while running (measure/probes). */
+typedef enum scene_probe_kind {
+    PROBE_POINT = 0, /* "point": pressure, density, velocity interpolated at `point` */
+    PROBE_GAUGE,     /* "gauge": free-surface level along the line point -> end */
+    PROBE_FORCE,     /* "force": force and moment of the fluid on obstacle `obstacle` */
+    PROBE_FLOW,      /* "flow": mass flow rate through the plane (point, normal) */
+    PROBE_KIND_COUNT
+} scene_probe_kind;
+
+typedef struct scene_probe {
+    char name[32];          /* column prefix in the CSV; [A-Za-z0-9_-] */
+    scene_probe_kind kind;
+    double point[3];        /* m: the point, the gauge's start, the plane's point, the moment's centre */
+    double end[3];          /* m: the gauge's end */
+    double normal[3];       /* flow: the plane's normal (positive flow along it), unit after checks */
+    double radius;          /* m: flow: only crossings within this distance of point; 0 = all */
+    int obstacle;           /* force: index into boundary.obstacles */
+} scene_probe;
+
+#define SCENE_MAX_PROBES SCENE_MAX_ITEMS
+#define PROBE_MAX_GAUGE_POINTS 4096 /* sample points along one gauge */
+
 typedef struct scene {
     /* identity */
     char name[128];  /* scene.name: output file stem; [A-Za-z0-9_-] only */
@@ -174,6 +196,11 @@ typedef struct scene {
     /* decomposition.* (MPI) */
     int slab_axis;        /* 0 = auto (longest), 1 = x, 2 = y, 3 = z */
     long balance_interval; /* steps; 0 = only at the start */
+
+    /* probes.* (measure/probes) */
+    double probes_interval; /* probes.interval, s; 0 = every step */
+    int nprobes;            /* probes.list */
+    scene_probe probes[SCENE_MAX_PROBES];
 
     void *priv; /* parser-private: per-key provenance for scene_dump (owned) */
 } scene;

@@ -65,6 +65,10 @@ struct scheme_ops {
 
     /* ---- time step: what the CFL step (integrators/cfl.c) needs of the scheme */
     scheme_cfl (*cfl)(const sph_sim *sim);
+    /* ---- measurement (measure/probes): with the halo present after the density stage */
+    /* The force of the fluid on each wall particle of this rank's cells (f: dim per local
+     * particle, zero for fluid ones); NULL: the scheme has no wall particles. */
+    void (*wall_forces)(sph_sim *sim, double *f);
 };
 
 /* The scheme of scene id, or NULL. */

@@ -217,6 +217,8 @@ static scheme_cfl wcsph_cfl(const sph_sim *sim)
     return c;
 }
 
+void wcsph_wall_forces(sph_sim *sim, double *f);
+
 const scheme_ops scheme_wcsph = {
     .name = "wcsph",
     .id = SCHEME_WCSPH,
@@ -233,4 +235,5 @@ const scheme_ops scheme_wcsph = {
     .forces = wcsph_forces,
     .continuity_kick = wcsph_continuity_kick,
     .cfl = wcsph_cfl,
+    .wall_forces = wcsph_wall_forces, /* wcsph_solid.c */
 };

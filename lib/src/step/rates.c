@@ -105,6 +105,15 @@ sph_status rates_density_only(sph_sim *sim)
     return st;
 }
 
+sph_status rates_observe(sph_sim *sim, sph_status (*fn)(sph_sim *sim, void *ctx), void *ctx)
+{
+    sph_status st = density_stage(sim);
+    if (st == SPH_OK)
+        st = comm_agree(fn(sim, ctx), &sim->err);
+    decomp_halo_strip(&sim->dc);
+    return st;
+}
+
 sph_status rates_compute(sph_sim *sim)
 {
     sph_status st = density_stage(sim);

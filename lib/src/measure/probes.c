@@ -1,0 +1,490 @@
+/* probes: see probes.h; the definitions are in docs/METHOD.md (Probes). */
+#include "measure/probes.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "base/comm.h"
+#include "base/exact_sum.h"
+#include "base/strbuf.h"
+#include "io/probe_log.h"
+#include "schemes/scheme.h"
+#include "step/rates.h"
+
+typedef struct probes_state {
+    io_probe_log log;
+    double next_time; /* the next row is due at this time */
+    double last_time; /* the time of the last row (the flow probes' interval starts there) */
+    int ncols;
+    int f_x0;    /* probe_x0: dim reference coordinates + 1 (set) per particle; -1 none */
+    int force;   /* a force probe exists */
+    double *row; /* ncols values */
+    double *terms;
+    size_t terms_cap;
+    double *wf; /* force of the fluid on each local particle (dim each) */
+    size_t wf_cap;
+    uint32_t *cand;
+    size_t cand_cap;
+} probes_state;
+
+static const char *const axis_names[3] = {"x", "y", "z"};
+
+int probes_columns(const scene *sc, const scene_probe *q)
+{
+    switch (q->kind) {
+    case PROBE_POINT: return 2 + sc->dim;
+    case PROBE_GAUGE: return 1;
+    case PROBE_FORCE: return sc->dim + (sc->dim == 2 ? 1 : 3);
+    case PROBE_FLOW: return 1;
+    default: return 0;
+    }
+}
+
+char *probes_header(const scene *sc)
+{
+    strbuf b = STRBUF_INIT;
+    const int d2 = sc->dim == 2;
+    /* in 2D every extensive quantity is per unit depth */
+    const char *force_unit = d2 ? "N/m" : "N", *moment_unit = d2 ? "N" : "N m";
+    const char *flow_unit = d2 ? "kg/(m s)" : "kg/s";
+    sb_printf(&b, "time");
+    for (int k = 0; k < sc->nprobes; k++) {
+        const scene_probe *q = &sc->probes[k];
+        const char *n = q->name;
+        switch (q->kind) {
+        case PROBE_POINT:
+            sb_printf(&b, ",%s.pressure[Pa],%s.density[kg/m^3]", n, n);
+            for (int a = 0; a < sc->dim; a++)
+                sb_printf(&b, ",%s.v%s[m/s]", n, axis_names[a]);
+            break;
+        case PROBE_GAUGE: sb_printf(&b, ",%s.level[m]", n); break;
+        case PROBE_FORCE:
+            for (int a = 0; a < sc->dim; a++)
+                sb_printf(&b, ",%s.f%s[%s]", n, axis_names[a], force_unit);
+            if (d2)
+                sb_printf(&b, ",%s.mz[%s]", n, moment_unit);
+            else
+                for (int a = 0; a < 3; a++)
+                    sb_printf(&b, ",%s.m%s[%s]", n, axis_names[a], moment_unit);
+            break;
+        case PROBE_FLOW: sb_printf(&b, ",%s.mass_flow[%s]", n, flow_unit); break;
+        default: break;
+        }
+    }
+    sb_printf(&b, "\n");
+    return sb_take(&b);
+}
+
+sph_status probes_register_fields(sph_sim *sim)
+{
+    const scene *sc = &sim->sc;
+    if (sc->nprobes == 0)
+        return SPH_OK;
+    probes_state *ps = calloc(1, sizeof *ps);
+    if (!ps)
+        return err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory (probes)");
+    sim->probes = ps;
+    ps->f_x0 = -1;
+    int flow = 0;
+    for (int k = 0; k < sc->nprobes; k++) {
+        ps->ncols += probes_columns(sc, &sc->probes[k]);
+        ps->force |= sc->probes[k].kind == PROBE_FORCE;
+        flow |= sc->probes[k].kind == PROBE_FLOW;
+    }
+    ps->row = calloc((size_t)ps->ncols, sizeof *ps->row);
+    if (!ps->row)
+        return err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory (probes)");
+    const unsigned state = FIELD_SORT | FIELD_OUTPUT | FIELD_RESTART;
+    if (ps->force && sim->f.wall >= 0 &&
+        (sim->f.solid = fields_add(&sim->reg, "solid", "1", FIELD_I64, 1, state)) < 0)
+        return err_set(&sim->err, SPH_ERR_RUNTIME, "cannot register particle fields (memory)");
+    if (flow && (ps->f_x0 = fields_add(&sim->reg, "probe_x0", "m", FIELD_F64, sc->dim + 1,
+                                       FIELD_SORT | FIELD_RESTART)) < 0)
+        return err_set(&sim->err, SPH_ERR_RUNTIME, "cannot register particle fields (memory)");
+    return SPH_OK;
+}
+
+static int grow(void **p, size_t *cap, size_t need, size_t elem)
+{
+    if (need <= *cap)
+        return 1;
+    size_t n = need + need / 2 + 16;
+    void *q = realloc(*p, n * elem);
+    if (!q)
+        return 0;
+    *p = q;
+    *cap = n;
+    return 1;
+}
+
+/* ---------------------------------------------------------------- the quantities */
+
+typedef struct owned {
+    size_t first, end; /* this rank's own particles in the local array */
+    const double *x, *v, *m, *rho, *p;
+    const uint8_t *wall;
+    int dim;
+} owned;
+
+static double dist2(const double *a, const double *b, int dim)
+{
+    double r2 = 0.0;
+    for (int q = 0; q < dim; q++)
+        r2 += (a[q] - b[q]) * (a[q] - b[q]);
+    return r2;
+}
+
+/* Shepard-corrected interpolation at x: sum V_j A_j W / sum V_j W over the fluid. */
+static sph_status sample_point(sph_sim *sim, probes_state *ps, const owned *o,
+                               const scene_probe *q, double *out)
+{
+    const kernel_t *k = &sim->model.kd;
+    const int dim = o->dim;
+    size_t nt = 0;
+    for (size_t i = o->first; i < o->end; i++)
+        if (!(o->wall && o->wall[i]) && dist2(o->x + i * dim, q->point, dim) < k->support2)
+            nt++;
+    if (!grow((void **)&ps->terms, &ps->terms_cap, nt + 1, sizeof(double)) ||
+        !grow((void **)&ps->cand, &ps->cand_cap, nt + 1, sizeof(uint32_t)))
+        return err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory (probes)");
+    nt = 0;
+    for (size_t i = o->first; i < o->end; i++)
+        if (!(o->wall && o->wall[i]) && dist2(o->x + i * dim, q->point, dim) < k->support2)
+            ps->cand[nt++] = (uint32_t)i;
+    /* the weights V_j W_j, then the sums of each quantity */
+    double *t = ps->terms;
+    for (int c = -1; c < 2 + dim; c++) {
+        for (size_t s = 0; s < nt; s++) {
+            const size_t i = ps->cand[s];
+            const double wj = o->m[i] / o->rho[i] * kernel_w(k, dist2(o->x + i * dim, q->point, dim));
+            const double a = c < 0 ? 1.0 : c == 0 ? o->p[i] : c == 1 ? o->rho[i]
+                                                                    : o->v[i * dim + (size_t)(c - 2)];
+            t[s] = wj * a;
+        }
+        const double sum = exact_sum(t, nt);
+        if (c < 0)
+            out[2 + dim] = sum; /* the denominator, kept past the columns */
+        else
+            out[c] = sum;
+    }
+    const double den = out[2 + dim];
+    for (int c = 0; c < 2 + dim; c++)
+        out[c] = den > 0.0 ? out[c] / den : NAN;
+    return SPH_OK;
+}
+
+/* The fluid fraction sum_j V_j W at sample points along the gauge; the level is where it
+ * first falls below 1/2 from the start, linearly interpolated between sample points. */
+static sph_status sample_gauge(sph_sim *sim, probes_state *ps, const owned *o,
+                               const scene_probe *q, double *out)
+{
+    const kernel_t *k = &sim->model.kd;
+    const int dim = o->dim;
+    double d[3] = {0, 0, 0}, len2 = 0.0;
+    for (int a = 0; a < dim; a++) {
+        d[a] = q->end[a] - q->point[a];
+        len2 += d[a] * d[a];
+    }
+    const double len = sqrt(len2);
+    int K = (int)ceil(len / (0.25 * sim->sc.spacing));
+    if (K < 1)
+        K = 1;
+    if (K > PROBE_MAX_GAUGE_POINTS)
+        K = PROBE_MAX_GAUGE_POINTS;
+    /* candidates: own fluid particles within a support of the segment */
+    size_t nc = 0;
+    for (int pass = 0; pass < 2; pass++) {
+        nc = 0;
+        for (size_t i = o->first; i < o->end; i++) {
+            if (o->wall && o->wall[i])
+                continue;
+            const double *xi = o->x + i * dim;
+            double s = 0.0;
+            for (int a = 0; a < dim; a++)
+                s += (xi[a] - q->point[a]) * d[a];
+            s = s / len2;
+            s = s < 0.0 ? 0.0 : s > 1.0 ? 1.0 : s;
+            double c[3] = {0, 0, 0};
+            for (int a = 0; a < dim; a++)
+                c[a] = q->point[a] + s * d[a];
+            if (dist2(xi, c, dim) < k->support2) {
+                if (pass)
+                    ps->cand[nc] = (uint32_t)i;
+                nc++;
+            }
+        }
+        if (!pass && (!grow((void **)&ps->cand, &ps->cand_cap, nc + 1, sizeof(uint32_t)) ||
+                      !grow((void **)&ps->terms, &ps->terms_cap, nc + 1, sizeof(double))))
+            return err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory (probes)");
+    }
+    double prev = 0.0, level_s = 1.0;
+    for (int j = 0; j <= K; j++) {
+        const double s = (double)j / K;
+        double y[3] = {0, 0, 0};
+        for (int a = 0; a < dim; a++)
+            y[a] = q->point[a] + s * d[a];
+        for (size_t c = 0; c < nc; c++) {
+            const size_t i = ps->cand[c];
+            ps->terms[c] = o->m[i] / o->rho[i] * kernel_w(k, dist2(o->x + i * dim, y, dim));
+        }
+        const double frac = exact_sum(ps->terms, nc);
+        if (frac < 0.5) {
+            level_s = j == 0 ? 0.0 : ((double)(j - 1) + (prev - 0.5) / (prev - frac)) / K;
+            break;
+        }
+        prev = frac;
+    }
+    /* elevation above energy.floor_point against gravity; without gravity the distance
+     * from the start along the line */
+    double lvl = 0.0;
+    if (sim->model.g > 0.0)
+        for (int a = 0; a < dim; a++)
+            lvl += (q->point[a] + level_s * d[a] - sim->sc.floor_point[a]) * sim->model.zhat[a];
+    else
+        lvl = level_s * len;
+    out[0] = lvl;
+    return SPH_OK;
+}
+
+static sph_status wall_forces_cb(sph_sim *sim, void *ctx)
+{
+    probes_state *ps = ctx;
+    const size_t need = sim->reg.n * (size_t)sim->sc.dim;
+    if (!grow((void **)&ps->wf, &ps->wf_cap, need + 1, sizeof(double)))
+        return err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory (probes)");
+    memset(ps->wf, 0, (need + 1) * sizeof(double));
+    const int failed_before = sim->pass_failed;
+    sim->scheme->wall_forces(sim, ps->wf);
+    return sim->pass_failed && !failed_before ? err_set(&sim->err, SPH_ERR_RUNTIME,
+                                      "out of memory for neighbour lists (probes)")
+                            : SPH_OK;
+}
+
+/* Sum over the obstacle's own wall particles of the fluid's force, and its moment about
+ * q->point. */
+static sph_status sample_force(sph_sim *sim, probes_state *ps, const owned *o,
+                               const scene_probe *q, double *out)
+{
+    const int dim = o->dim;
+    const int64_t *solid = fields_data(&sim->reg, sim->f.solid);
+    const int64_t want = q->obstacle + 1;
+    size_t nt = 0;
+    for (size_t i = o->first; i < o->end; i++)
+        nt += o->wall[i] && solid[i] == want;
+    if (!grow((void **)&ps->terms, &ps->terms_cap, nt + 1, sizeof(double)))
+        return err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory (probes)");
+    const int nq = dim + (dim == 2 ? 1 : 3);
+    for (int c = 0; c < nq; c++) {
+        size_t s = 0;
+        for (size_t i = o->first; i < o->end; i++) {
+            if (!(o->wall[i] && solid[i] == want))
+                continue;
+            const double *f = ps->wf + i * dim, *x = o->x + i * dim;
+            double r[3] = {0, 0, 0}, ff[3] = {0, 0, 0};
+            for (int a = 0; a < dim; a++) {
+                r[a] = x[a] - q->point[a];
+                ff[a] = f[a];
+            }
+            double v;
+            if (c < dim)
+                v = f[c];
+            else {
+                const int a = dim == 2 ? 2 : c - dim; /* moment component */
+                const int b1 = (a + 1) % 3, b2 = (a + 2) % 3;
+                v = r[b1] * ff[b2] - r[b2] * ff[b1];
+            }
+            ps->terms[s++] = v;
+        }
+        out[c] = exact_sum(ps->terms, nt);
+    }
+    return SPH_OK;
+}
+
+/* Net mass that crossed the plane since the last row, along the normal, over the time. */
+static sph_status sample_flow(sph_sim *sim, probes_state *ps, const owned *o,
+                              const scene_probe *q, double *out)
+{
+    const int dim = o->dim, w = dim + 1;
+    const double *x0 = fields_data(&sim->reg, ps->f_x0);
+    if (!grow((void **)&ps->terms, &ps->terms_cap, o->end - o->first + 1, sizeof(double)))
+        return err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory (probes)");
+    size_t nt = 0;
+    for (size_t i = o->first; i < o->end; i++) {
+        if ((o->wall && o->wall[i]) || x0[i * w + dim] == 0.0)
+            continue;
+        const double *a = x0 + i * w, *b = o->x + i * dim;
+        double s0 = 0.0, s1 = 0.0;
+        for (int c = 0; c < dim; c++) {
+            s0 += (a[c] - q->point[c]) * q->normal[c];
+            s1 += (b[c] - q->point[c]) * q->normal[c];
+        }
+        const int sign = (s0 < 0.0 && s1 >= 0.0) ? 1 : (s0 >= 0.0 && s1 < 0.0) ? -1 : 0;
+        if (!sign)
+            continue;
+        if (q->radius > 0.0) {
+            const double t = s0 / (s0 - s1);
+            double xc[3] = {0, 0, 0};
+            for (int c = 0; c < dim; c++)
+                xc[c] = a[c] + t * (b[c] - a[c]);
+            if (dist2(xc, q->point, dim) > q->radius * q->radius)
+                continue;
+        }
+        ps->terms[nt++] = sign * o->m[i];
+    }
+    const double mass = exact_sum(ps->terms, nt);
+    const double dt = sim->clock.time - ps->last_time;
+    out[0] = dt > 0.0 ? mass / dt : 0.0;
+    return SPH_OK;
+}
+
+/* Every probe's columns into ps->row, with the halo present (rates_observe). */
+static sph_status sample_cb(sph_sim *sim, void *ctx)
+{
+    probes_state *ps = ctx;
+    const scene *sc = &sim->sc;
+    sph_status st = SPH_OK;
+    if (ps->force && sim->scheme->wall_forces && sim->f.solid >= 0)
+        st = wall_forces_cb(sim, ps);
+    owned o = {sim->dc.halo_lo, sim->reg.n - sim->dc.halo_hi,
+               fields_data(&sim->reg, sim->f.pos), fields_data(&sim->reg, sim->f.vel),
+               fields_data(&sim->reg, sim->f.mass), fields_data(&sim->reg, sim->f.rho),
+               fields_data(&sim->reg, sim->f.p),
+               sim->f.wall >= 0 ? fields_data(&sim->reg, sim->f.wall) : NULL, sc->dim};
+    /* A rank's failure must not skip the collective sums the others make: every rank runs
+     * every probe, and the first failure is kept. */
+    int col = 0;
+    double tmp[8];
+    for (int k = 0; k < sc->nprobes; k++) {
+        const scene_probe *q = &sc->probes[k];
+        const int nq = probes_columns(sc, q);
+        sph_status s2 = SPH_OK;
+        memset(tmp, 0, sizeof tmp);
+        switch (q->kind) {
+        case PROBE_POINT: s2 = sample_point(sim, ps, &o, q, tmp); break;
+        case PROBE_GAUGE: s2 = sample_gauge(sim, ps, &o, q, tmp); break;
+        case PROBE_FORCE:
+            if (st == SPH_OK && sim->f.solid >= 0 && o.wall)
+                s2 = sample_force(sim, ps, &o, q, tmp);
+            else
+                for (int c = 0; c < nq; c++)
+                    tmp[c] = NAN;
+            break;
+        case PROBE_FLOW: s2 = sample_flow(sim, ps, &o, q, tmp); break;
+        default: break;
+        }
+        if (st == SPH_OK)
+            st = s2;
+        memcpy(ps->row + col, tmp, (size_t)nq * sizeof(double));
+        col += nq;
+    }
+    if (ps->f_x0 >= 0) { /* the flow probes' next interval starts here */
+        const int dim = sc->dim, w = dim + 1;
+        double *x0 = fields_data(&sim->reg, ps->f_x0);
+        for (size_t i = o.first; i < o.end; i++) {
+            for (int c = 0; c < dim; c++)
+                x0[i * w + c] = o.x[i * dim + c];
+            x0[i * w + dim] = 1.0;
+        }
+    }
+    return st;
+}
+
+static sph_status sample_and_write(sph_sim *sim)
+{
+    probes_state *ps = sim->probes;
+    double t0 = now_seconds();
+    sph_status st = rates_observe(sim, sample_cb, ps);
+    ps->last_time = sim->clock.time;
+    if (st == SPH_OK && sim->out.opt.write_outputs && sim->dc.rank == 0)
+        st = io_probe_write(&ps->log, sim->clock.time, ps->row, ps->ncols, &sim->err);
+    sim->timer[SIM_T_OBSERVE] += now_seconds() - t0;
+    return comm_agree(st, &sim->err);
+}
+
+/* ---------------------------------------------------------------- schedule and file */
+
+sph_status probes_start(sph_sim *sim, int restart)
+{
+    probes_state *ps = sim->probes;
+    if (!ps)
+        return SPH_OK;
+    sph_status st = SPH_OK;
+    if (sim->out.opt.write_outputs && sim->dc.rank == 0) {
+        char *header = probes_header(&sim->sc);
+        st = header ? io_probe_open(&ps->log, sim->out.out_dir, sim->sc.name, header, restart,
+                                    sim->clock.time, &sim->err)
+                    : err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory (probes)");
+        free(header);
+    }
+    if ((st = comm_agree(st, &sim->err)) != SPH_OK || restart)
+        return st;
+    ps->last_time = sim->clock.time;
+    ps->next_time = sim->clock.time + sim->sc.probes_interval;
+    return sample_and_write(sim);
+}
+
+/* Due after this step: every step when probes.interval is 0, else one interval at a time
+ * (a step over many intervals, or a time where adding one changes nothing, jumps to the
+ * first interval after the time), as the snapshots' schedule (checkpoint_due). */
+static int probes_due(sph_sim *sim)
+{
+    probes_state *ps = sim->probes;
+    const double iv = sim->sc.probes_interval, t = sim->clock.time;
+    if (iv <= 0.0)
+        return 1;
+    const double tol = 1e-9 * iv;
+    if (t < ps->next_time - tol)
+        return 0;
+    if ((t - ps->next_time) / iv > 64.0 || ps->next_time + iv == ps->next_time)
+        ps->next_time = (floor((t + tol) / iv) + 1.0) * iv;
+    while (ps->next_time <= t + tol && ps->next_time + iv != ps->next_time)
+        ps->next_time += iv;
+    return 1;
+}
+
+sph_status probes_after_step(sph_sim *sim)
+{
+    if (!sim->probes || !probes_due(sim))
+        return SPH_OK;
+    return sample_and_write(sim);
+}
+
+void probes_save(const sph_sim *sim, io_meta *m)
+{
+    const probes_state *ps = sim->probes;
+    if (!ps)
+        return;
+    const double v[2] = {ps->next_time, ps->last_time};
+    io_meta_put_d(m, "probes_schedule", v, 2);
+}
+
+void probes_restore(sph_sim *sim, const io_meta *m)
+{
+    probes_state *ps = sim->probes;
+    const io_attr *a;
+    if (!ps || !(a = io_meta_get(m, "probes_schedule")) || a->count != 2)
+        return;
+    ps->next_time = a->d[0];
+    ps->last_time = a->d[1];
+}
+
+void probes_close(sph_sim *sim)
+{
+    if (sim->probes)
+        io_probe_close(&((probes_state *)sim->probes)->log);
+}
+
+void probes_free(sph_sim *sim)
+{
+    probes_state *ps = sim->probes;
+    if (!ps)
+        return;
+    io_probe_close(&ps->log);
+    free(ps->row);
+    free(ps->terms);
+    free(ps->wf);
+    free(ps->cand);
+    free(ps);
+    sim->probes = NULL;
+}

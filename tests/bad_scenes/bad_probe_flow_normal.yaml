@@ -1,0 +1,16 @@
+# expect: bad_probe_flow_normal.yaml:16: key 'probes.list.0.normal': a flow probe needs a normal of non-zero length
+scene: {name: bad, dimension: 2}
+domain: {lo: [0, 0], hi: [1, 1]}
+fluid:
+  spacing: 0.1
+  rest_density: 1000
+  blocks: [{lo: [0, 0], hi: [0.5, 0.5]}]
+scheme: {name: wcsph}
+boundary:
+  particles: adami
+  obstacles: [{lo: [0.6, 0], hi: [0.7, 0.3]}]
+run: {end_time: 1}
+probes:
+  list:
+    - {name: q, kind: flow, point: [0.5, 0.5],
+       normal: [0, 0]}

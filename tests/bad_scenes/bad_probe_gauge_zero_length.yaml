@@ -1,0 +1,18 @@
+# expect: bad_probe_gauge_zero_length.yaml:18: key 'probes.list.0.end': the gauge has zero length (end = point)
+scene: {name: bad, dimension: 2}
+domain: {lo: [0, 0], hi: [1, 1]}
+fluid:
+  spacing: 0.1
+  rest_density: 1000
+  blocks: [{lo: [0, 0], hi: [0.5, 0.5]}]
+scheme: {name: wcsph}
+boundary:
+  particles: adami
+  obstacles: [{lo: [0.6, 0], hi: [0.7, 0.3]}]
+run: {end_time: 1}
+probes:
+  list:
+    - name: g
+      kind: gauge
+      point: [0.2, 0.1]
+      end: [0.2, 0.1]
