@@ -111,6 +111,37 @@ Y
     equivalence wcsph_dynamic_rk4 column3d.yaml 60 --set decomposition.axis=x \
         --set decomposition.balance_interval=9
     ;;
+probes)
+    # The probes' CSV (a point, a gauge, the force on an obstacle across a slab boundary, a
+    # flow plane) is the same bytes for every rank count as for the plain run.
+    cat > probes.yaml <<'Y'
+scene: {name: probes, dimension: 2}
+domain: {lo: [0, 0], hi: [1, 1]}
+walls: {open_top: true}
+fluid: {spacing: 0.02, rest_density: 1000, blocks: [{lo: [0, 0], hi: [0.7, 0.6]}]}
+scheme: {name: wcsph, sound_speed: 10, artificial_viscosity: 0.1}
+boundary:
+  particles: adami
+  obstacles: [{lo: [0.4, 0.1], hi: [0.6, 0.3]}]
+kernel: {h_factor: 1.5}
+physics: {gravity: [0, -1]}
+integrator: {dt: 5e-4}
+run: {end_time: 1}
+probes:
+  interval: 0.005
+  list:
+    - {name: p, kind: point, point: [0.2, 0.3]}
+    - {name: g, kind: gauge, point: [0.8, 0.01], end: [0.8, 0.99]}
+    - {name: f, kind: force, obstacle: 0, point: [0.5, 0.2]}
+    - {name: q, kind: flow, point: [0.75, 0.3], normal: [1, 0]}
+Y
+    equivalence probes probes.yaml 120 --set decomposition.axis=x --set decomposition.balance_interval=7
+    for p in "${ranks[@]}"; do
+        cmp ref/probes_probes.csv "p$p/probes_probes.csv" || fail "probes CSV differs for $p ranks"
+        echo "probes: CSV of $p ranks identical to one"
+    done
+    [ "$(wc -l < ref/probes_probes.csv)" -ge 10 ] || fail "too few probe rows"
+    ;;
 halo)
     # Every particle's neighbour count in the density sum equals the brute-force count over
     # all particles, for 3 ranks.
