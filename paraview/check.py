@@ -2,8 +2,11 @@
 
 Opens the series with both of ParaView's XDMF readers (the legacy "XDMF Reader" and
 "Xdmf3ReaderS"), and for each: the number of time steps, strictly increasing times, and at the
-first and last time the number of points, one Polyvertex cell per point, the expected point
-arrays, and that points and every array value are finite. Prints a summary; exits 1 on any
+first and last time (and at the first time with particles, when the series starts empty, as
+an emitter's does) the number of points against the series' own count, one Polyvertex cell
+per point, the expected point arrays, and that points and every array value are finite. A
+step the series declares empty (Dimensions "0 ...") may have no points and no arrays; a
+series with no particle at any step fails. Prints a summary; exits 1 on any
 failure (naming it), 2 on bad arguments.
 
     xvfb-run -a pvpython paraview/check.py out/dam_break_3d.xdmf --steps 3 \
@@ -47,6 +50,20 @@ def series_entries(xdmf):
         if item is not None and item.text and ":" in item.text:
             h5 = os.path.join(base, item.text.strip().split(":", 1)[0])
         out.append((step, time, h5))
+    return out
+
+
+def series_counts(xdmf):
+    """The number of particles of each series entry, in file order: the first dimension of
+    the geometry DataItem (None when it cannot be read)."""
+    root = ET.parse(xdmf).getroot()
+    out = []
+    for grid in root.iter("Grid"):
+        if grid.get("GridType") != "Uniform":
+            continue
+        item = grid.find("Geometry/DataItem")
+        dims = (item.get("Dimensions") or "").split() if item is not None else []
+        out.append(int(dims[0]) if dims and dims[0].isdigit() else None)
     return out
 
 
@@ -136,7 +153,7 @@ def _finite(arr):
     return True
 
 
-def check_time(label, reader, time, arrays, points, problems):
+def check_time(label, reader, time, arrays, points, problems, declared=None):
     import numpy as np
     from vtkmodules.util.numpy_support import vtk_to_numpy
     d = fetch(reader, time)
@@ -151,8 +168,12 @@ def check_time(label, reader, time, arrays, points, problems):
         if not math.isclose(got, time, rel_tol=1e-12, abs_tol=1e-300):
             problems.append("%s: reader delivered time %g" % (where, got))
     npts, ncells = d.GetNumberOfPoints(), d.GetNumberOfCells()
+    if declared == 0 and npts == 0:
+        return npts, ncells, []  # an empty step (an emitter's start): nothing more to check
     if npts == 0:
         problems.append("%s: no points" % where)
+    if declared is not None and npts != declared:
+        problems.append("%s: %d points, the series declares %d" % (where, npts, declared))
     if points is not None and npts != points:
         problems.append("%s: %d points, expected %d" % (where, npts, points))
     if ncells != npts:
@@ -195,6 +216,9 @@ def check_series(xdmf, steps, arrays, points):
         return ["%s: snapshot file %s missing" % (xdmf, m) for m in missing], summary
     summary.append("series %s: %d snapshots, steps %s" % (
         xdmf, len(entries), ", ".join(str(e[0]) for e in entries)))
+    counts = series_counts(xdmf)
+    if counts and all(c == 0 for c in counts):
+        return ["%s: no particle at any step" % xdmf], summary
     for kind in ("legacy", "xdmf3"):
         label = "XDMFReader" if kind == "legacy" else "Xdmf3ReaderS"
         try:
@@ -210,8 +234,14 @@ def check_series(xdmf, steps, arrays, points):
         if not ts:
             problems.append("%s: no time steps" % label)
             continue
-        for t in sorted(set([ts[0], ts[-1]])):
-            res = check_time(label, r, t, arrays, points, problems)
+        # the series' own count per time (when the reader lists the entries' times)
+        declared = dict(zip(ts, counts)) if len(counts) == len(ts) else {}
+        check = set([ts[0], ts[-1]])
+        if declared.get(ts[0]) == 0:  # an empty start: also the first step with particles
+            check.add(next(t for t in ts if declared.get(t) != 0))
+        for t in sorted(check):
+            res = check_time(label, r, t, arrays, points if declared.get(t) != 0 else None,
+                             problems, declared.get(t))
             if res:
                 summary.append("%-12s t=%-12.6g points=%-8d cells=%-8d arrays=%s"
                                % (label, t, res[0], res[1], ",".join(res[2])))

@@ -1,13 +1,17 @@
 """Render one snapshot of an SPH series as spheres coloured by a field, to a PNG.
 
     xvfb-run -a pvpython paraview/render.py out/dam_break_3d.xdmf --step 20 \
-        --field velocity --out frame.png [--size 1024x768]
+        --field velocity --out frame.png [--size 1024x768] [--range MIN,MAX]
 
 --step is the simulation step of the snapshot (the number in its file name); a negative
 value counts from the end (-1 = last snapshot). Vector fields are coloured by magnitude.
 Particles are drawn with the Point Gaussian representation (sphere shader) with a radius of
 half the particle spacing, estimated as (mass/density)^(1/dim) when those arrays exist and
-from the bounding box and particle count otherwise. Exits 1 on failure.
+from the bounding box and particle count otherwise. The colour range is --range MIN,MAX when
+given, else the 2nd to 98th percentile of the shown values (of the fluid particles when the
+snapshot flags wall particles), so that a few extreme values (a pressure spike at an impact)
+do not squeeze every other colour into one end of the map; values outside the range take
+the end colours. Exits 1 on failure.
 """
 import argparse
 import os
@@ -36,6 +40,38 @@ def particle_spacing(data, dim):
     for e in ext:
         vol *= max(e, 1e-12)
     return (vol / max(data.GetNumberOfPoints(), 1)) ** (1.0 / dim)
+
+
+def colour_range(data, arr, given):
+    """(lo, hi) of the colour map: `given` ("MIN,MAX"), else the 2nd-98th percentiles of the
+    values (magnitudes for vectors) of the fluid particles (boundary == 0) when flagged."""
+    import numpy as np
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    if given:
+        try:
+            lo, hi = (float(v) for v in given.split(","))
+        except ValueError:
+            raise check.CheckError("--range: expected MIN,MAX, got '%s'" % given)
+        if not (np.isfinite(lo) and np.isfinite(hi) and hi > lo):
+            raise check.CheckError("--range: MAX must be above MIN (got %s)" % given)
+        return lo, hi
+    v = vtk_to_numpy(arr).astype(float)
+    if v.ndim > 1:
+        v = np.sqrt((v * v).sum(axis=1))
+    wall = data.GetPointData().GetArray("boundary")
+    if wall is not None:
+        fluid = vtk_to_numpy(wall) == 0
+        if fluid.any():
+            v = v[fluid]
+    v = v[np.isfinite(v)]
+    if v.size == 0:
+        return 0.0, 1.0
+    lo, hi = (float(x) for x in np.percentile(v, [2.0, 98.0]))
+    if hi <= lo:
+        lo, hi = float(v.min()), float(v.max())
+    if hi <= lo:
+        hi = lo + (abs(lo) * 1e-6 or 1.0)
+    return lo, hi
 
 
 def setup_view(size):
@@ -83,6 +119,8 @@ def main(argv):
     ap.add_argument("--field", default="velocity")
     ap.add_argument("--out", required=True)
     ap.add_argument("--size", default="1024x768")
+    ap.add_argument("--range", default="",
+                    help="colour range MIN,MAX (default: the 2nd-98th percentiles)")
     args = ap.parse_args(argv)
     size = [int(v) for v in args.size.lower().split("x")]
 
@@ -109,11 +147,13 @@ def main(argv):
     else:
         simple.ColorBy(disp, ("POINTS", args.field))
     lut = simple.GetColorTransferFunction(args.field)
-    lo, hi = arr.GetRange(-1 if arr.GetNumberOfComponents() > 1 else 0)
-    if hi <= lo:
-        hi = lo + (abs(lo) * 1e-6 or 1.0)
-    lut.RescaleTransferFunction(lo, hi)
+    lo, hi = colour_range(data, arr, args.range)
     lut.ApplyPreset("Viridis (matplotlib)", True)
+    lut.RescaleTransferFunction(lo, hi)
+    try:
+        lut.AutomaticRescaleRangeMode = "Never"  # keep the range when the time changes
+    except AttributeError:
+        pass
     disp.SetScalarBarVisibility(view, True)
     bar = simple.GetScalarBar(lut, view)
     unit = ""
@@ -134,8 +174,8 @@ def main(argv):
     tdisp.FontSize = 14
     place_camera(view, data, dim)
     save_view(view, args.out, size)
-    print("wrote %s (step %d, t = %g s, %d particles, field %s)"
-          % (args.out, step, time, data.GetNumberOfPoints(), args.field))
+    print("wrote %s (step %d, t = %g s, %d particles, field %s, colours %g to %g)"
+          % (args.out, step, time, data.GetNumberOfPoints(), args.field, lo, hi))
     simple.Delete(view)
     return 0
 

@@ -11,6 +11,9 @@
 #       paraview/surface.py on step 20, then the PNG must not be blank
 #   run_paraview_check.sh wcsph   SPH PVPYTHON XVFB PYTHON3 SRC OUT
 #       the 2D wcsph dam break (wall particles) for 20 steps, then paraview/check.py
+#   run_paraview_check.sh empty   SPH PVPYTHON XVFB PYTHON3 SRC OUT
+#       tank_fill (an emitter: no particle at step 0) for 40 steps, then paraview/check.py
+#       (the empty first steps accepted) and render.py --range on the last step
 set -u
 mode=$1 sph=$2 pvpython=$3 xvfb=$4 python3=$5 src=$6 out=$7
 series="$out/dam_break_3d.xdmf"
@@ -141,6 +144,19 @@ wcsph)
     pv "$src/paraview/check.py" "$w/dam_break_2d_wcsph.xdmf" --steps 3 \
         --arrays velocity,density,pressure,mass,id,boundary ||
         fail "paraview/check.py failed on the wcsph series"
+    ;;
+empty)
+    # A series whose first snapshots hold no particle (the emitter has not started).
+    w="$out/../paraview_empty"
+    rm -rf "$w" && mkdir -p "$w" || fail "cannot create $w"
+    "$sph" run "$src/drivers/scenes/tank_fill.yaml" --steps 40 --snapshot-every 10 --out "$w" ||
+        fail "sph run exited with $?"
+    grep -q 'Dimensions="0 ' "$w/tank_fill.xdmf" || fail "the series does not start empty"
+    pv "$src/paraview/check.py" "$w/tank_fill.xdmf" --steps 5 --arrays velocity,density,pressure ||
+        fail "paraview/check.py failed on a series that starts empty"
+    pv "$src/paraview/render.py" "$w/tank_fill.xdmf" --step -1 --field velocity --range 0,2 \
+        --out "$w/render.png" || fail "paraview/render.py --range failed"
+    png_check "$w/render.png"
     ;;
 *)
     fail "unknown mode '$mode'"
