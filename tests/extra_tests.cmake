@@ -37,3 +37,11 @@ set_tests_properties(paraview_run PROPERTIES FIXTURES_SETUP sph_paraview_out)
 set_tests_properties(paraview_render paraview_surface PROPERTIES
   FIXTURES_REQUIRED sph_paraview_out)
 # Both read the same output directory; neither writes what the other reads.
+
+# The probes' validation (bench/validation/probes.py --quick, about 10 s): point pressures,
+# the buoyancy of a submerged box and a gauge's level in the hydrostatic tank, within 2.5
+# times the full run's targets (5 % for pressure and buoyancy).
+add_test(NAME validation.probes_quick
+  COMMAND ${SPH_PYTHON3} ${PROJECT_SOURCE_DIR}/bench/validation/probes.py --quick --loose
+          --sph $<TARGET_FILE:sph_driver> --out ${CMAKE_CURRENT_BINARY_DIR}/probes_quick)
+set_tests_properties(validation.probes_quick PROPERTIES TIMEOUT 300)
