@@ -145,11 +145,11 @@ static sph_status sample_point(sph_sim *sim, probes_state *ps, const owned *o,
     for (size_t i = o->first; i < o->end; i++)
         if (!(o->wall && o->wall[i]) && dist2(o->x + i * dim, q->point, dim) < k->support2)
             nt++;
-    if (!grow((void **)&ps->terms, &ps->terms_cap, nt + 1, sizeof(double)) ||
-        !grow((void **)&ps->cand, &ps->cand_cap, nt + 1, sizeof(uint32_t)))
-        return err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory (probes)");
+    /* Out of memory: this rank still takes part in every collective sum, with no terms. */
+    const int room = grow((void **)&ps->terms, &ps->terms_cap, nt + 1, sizeof(double)) &&
+                     grow((void **)&ps->cand, &ps->cand_cap, nt + 1, sizeof(uint32_t));
     nt = 0;
-    for (size_t i = o->first; i < o->end; i++)
+    for (size_t i = o->first; room && i < o->end; i++)
         if (!(o->wall && o->wall[i]) && dist2(o->x + i * dim, q->point, dim) < k->support2)
             ps->cand[nt++] = (uint32_t)i;
     /* the weights V_j W_j, then the sums of each quantity */
@@ -171,7 +171,7 @@ static sph_status sample_point(sph_sim *sim, probes_state *ps, const owned *o,
     const double den = out[2 + dim];
     for (int c = 0; c < 2 + dim; c++)
         out[c] = den > 0.0 ? out[c] / den : NAN;
-    return SPH_OK;
+    return room ? SPH_OK : err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory (probes)");
 }
 
 /* The fluid fraction sum_j V_j W at sample points along the gauge; the level is where it
@@ -194,7 +194,8 @@ static sph_status sample_gauge(sph_sim *sim, probes_state *ps, const owned *o,
         K = PROBE_MAX_GAUGE_POINTS;
     /* candidates: own fluid particles within a support of the segment */
     size_t nc = 0;
-    for (int pass = 0; pass < 2; pass++) {
+    int room = 1;
+    for (int pass = 0; pass < 2 && room; pass++) {
         nc = 0;
         for (size_t i = o->first; i < o->end; i++) {
             if (o->wall && o->wall[i])
@@ -216,8 +217,10 @@ static sph_status sample_gauge(sph_sim *sim, probes_state *ps, const owned *o,
         }
         if (!pass && (!grow((void **)&ps->cand, &ps->cand_cap, nc + 1, sizeof(uint32_t)) ||
                       !grow((void **)&ps->terms, &ps->terms_cap, nc + 1, sizeof(double))))
-            return err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory (probes)");
+            room = 0; /* no terms from this rank, but every collective sum still */
     }
+    if (!room)
+        nc = 0;
     double prev = 0.0, level_s = 1.0;
     for (int j = 0; j <= K; j++) {
         const double s = (double)j / K;
@@ -244,7 +247,7 @@ static sph_status sample_gauge(sph_sim *sim, probes_state *ps, const owned *o,
     else
         lvl = level_s * len;
     out[0] = lvl;
-    return SPH_OK;
+    return room ? SPH_OK : err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory (probes)");
 }
 
 static sph_status wall_forces_cb(sph_sim *sim, void *ctx)
@@ -264,7 +267,7 @@ static sph_status wall_forces_cb(sph_sim *sim, void *ctx)
 /* Sum over the obstacle's own wall particles of the fluid's force, and its moment about
  * q->point. */
 static sph_status sample_force(sph_sim *sim, probes_state *ps, const owned *o,
-                               const scene_probe *q, double *out)
+                               const scene_probe *q, int have_wf, double *out)
 {
     const int dim = o->dim;
     const int64_t *solid = fields_data(&sim->reg, sim->f.solid);
@@ -272,12 +275,14 @@ static sph_status sample_force(sph_sim *sim, probes_state *ps, const owned *o,
     size_t nt = 0;
     for (size_t i = o->first; i < o->end; i++)
         nt += o->wall[i] && solid[i] == want;
-    if (!grow((void **)&ps->terms, &ps->terms_cap, nt + 1, sizeof(double)))
-        return err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory (probes)");
+    /* without the forces or room for the terms this rank adds none, but takes part */
+    const int room = have_wf && grow((void **)&ps->terms, &ps->terms_cap, nt + 1, sizeof(double));
+    if (!room)
+        nt = 0;
     const int nq = dim + (dim == 2 ? 1 : 3);
     for (int c = 0; c < nq; c++) {
         size_t s = 0;
-        for (size_t i = o->first; i < o->end; i++) {
+        for (size_t i = o->first; room && i < o->end; i++) {
             if (!(o->wall[i] && solid[i] == want))
                 continue;
             const double *f = ps->wf + i * dim, *x = o->x + i * dim;
@@ -298,7 +303,8 @@ static sph_status sample_force(sph_sim *sim, probes_state *ps, const owned *o,
         }
         out[c] = exact_sum(ps->terms, nt);
     }
-    return SPH_OK;
+    return room || !have_wf ? SPH_OK
+                            : err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory (probes)");
 }
 
 /* Net mass that crossed the plane since the last row, along the normal, over the time. */
@@ -307,10 +313,10 @@ static sph_status sample_flow(sph_sim *sim, probes_state *ps, const owned *o,
 {
     const int dim = o->dim, w = dim + 1;
     const double *x0 = fields_data(&sim->reg, ps->f_x0);
-    if (!grow((void **)&ps->terms, &ps->terms_cap, o->end - o->first + 1, sizeof(double)))
-        return err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory (probes)");
+    const int room = grow((void **)&ps->terms, &ps->terms_cap, o->end - o->first + 1,
+                          sizeof(double));
     size_t nt = 0;
-    for (size_t i = o->first; i < o->end; i++) {
+    for (size_t i = o->first; room && i < o->end; i++) {
         if ((o->wall && o->wall[i]) || x0[i * w + dim] == 0.0)
             continue;
         const double *a = x0 + i * w, *b = o->x + i * dim;
@@ -335,7 +341,7 @@ static sph_status sample_flow(sph_sim *sim, probes_state *ps, const owned *o,
     const double mass = exact_sum(ps->terms, nt);
     const double dt = sim->clock.time - ps->last_time;
     out[0] = dt > 0.0 ? mass / dt : 0.0;
-    return SPH_OK;
+    return room ? SPH_OK : err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory (probes)");
 }
 
 /* Every probe's columns into ps->row, with the halo present (rates_observe). */
@@ -364,8 +370,9 @@ static sph_status sample_cb(sph_sim *sim, void *ctx)
         case PROBE_POINT: s2 = sample_point(sim, ps, &o, q, tmp); break;
         case PROBE_GAUGE: s2 = sample_gauge(sim, ps, &o, q, tmp); break;
         case PROBE_FORCE:
-            if (st == SPH_OK && sim->f.solid >= 0 && o.wall)
-                s2 = sample_force(sim, ps, &o, q, tmp);
+            /* the same on every rank (the scene decides), so the collectives match */
+            if (sim->f.solid >= 0 && o.wall && sim->scheme->wall_forces)
+                s2 = sample_force(sim, ps, &o, q, st == SPH_OK, tmp);
             else
                 for (int c = 0; c < nq; c++)
                     tmp[c] = NAN;
