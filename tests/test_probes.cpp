@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "io/probe_log.h"
 #include "test_util.h"
 
 using namespace sphtest;
@@ -205,9 +206,11 @@ TEST(Probes, FlowRateOfAMovingBlock)
         EXPECT_NEAR(r[3], rho * u * 0.2, 1e-6 * rho * u * H) << "t = " << r[0];
     }
     EXPECT_GE(n, 8);
-    for (const auto &r : c.rows)
-        if (r[0] < 0.09)
+    for (const auto &r : c.rows) {
+        if (r[0] < 0.09) {
             EXPECT_EQ(r[1], 0.0) << "t = " << r[0];
+        }
+    }
 }
 
 // The same bytes with 1 and 2 threads.
@@ -260,4 +263,45 @@ TEST(Probes, NoEffectOnTheRunAndNoFileWithoutProbes)
     EXPECT_TRUE(file_exists(a + "/tank_probes.csv"));
     EXPECT_FALSE(file_exists(b + "/tank_probes.csv"));
     EXPECT_EQ(strip(read_file(a + "/tank_energy.csv")), strip(read_file(b + "/tank_energy.csv")));
+}
+
+// The CSV writer on reopening for a restart: the header is written afresh, rows up to the
+// restart time stay, later rows and a torn last line go.
+TEST(ProbeLog, RestartKeepsRowsUpToItsTime)
+{
+    std::string d = make_temp_dir("probe_log");
+    write(d + "/r_probes.csv", "time,a[m]\n0,1\n0.5,2\n1,3\n1.5,4\n2,5");
+    io_probe_log log;
+    sph_error err = {{0}};
+    ASSERT_EQ(io_probe_open(&log, d.c_str(), "r", "time,a[m]\n", 1, 1.0, &err), SPH_OK) << err.msg;
+    const double v = 7.0;
+    ASSERT_EQ(io_probe_write(&log, 1.25, &v, 1, &err), SPH_OK) << err.msg;
+    io_probe_close(&log);
+    EXPECT_EQ(read_file(d + "/r_probes.csv"), "time,a[m]\n0,1\n0.5,2\n1,3\n1.25,7\n");
+}
+
+// A full disk: the failing row is cut off again, the file ends with a whole line, and the
+// message names the file system's error.
+TEST(ProbeLog, DiskFullCutsBackToTheLastWholeLine)
+{
+    std::string dir = make_temp_dir("probe_full"), out;
+    if (run("mount -t tmpfs -o size=1m tmpfs " + dir, &out) != 0)
+        GTEST_SKIP() << "cannot mount a tmpfs here (needs root): " << out;
+    io_probe_log log;
+    sph_error err = {{0}};
+    ASSERT_EQ(io_probe_open(&log, dir.c_str(), "full", "time,a,b,c\n", 0, 0.0, &err), SPH_OK)
+        << err.msg;
+    run("dd if=/dev/zero of=" + dir + "/filler bs=4k 2>/dev/null", &out);
+    const double v[3] = {1.0 / 3.0, 2.0 / 3.0, 1e-300};
+    sph_status st = SPH_OK;
+    for (long i = 0; i < 1000000 && st == SPH_OK; i++)
+        st = io_probe_write(&log, (double)i / 7.0, v, 3, &err);
+    io_probe_close(&log);
+    const std::string text = read_file(dir + "/full_probes.csv");
+    run("umount " + dir);
+    EXPECT_EQ(st, SPH_ERR_RUNTIME);
+    EXPECT_NE(std::string(err.msg).find("No space left on device"), std::string::npos) << err.msg;
+    EXPECT_NE(std::string(err.msg).find("last whole line"), std::string::npos) << err.msg;
+    ASSERT_FALSE(text.empty());
+    EXPECT_EQ(text.back(), '\n');
 }
