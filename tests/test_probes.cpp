@@ -3,7 +3,8 @@
 // against rho g h, the force on a submerged obstacle against Archimedes' buoyancy rho g V,
 // the flow rate of a uniformly moving block through a plane against rho u A, the CSV the
 // same bytes for 1 and 2 threads, a restart that continues the CSV bit-identically, and no
-// probe leaving the run unchanged. (1 vs 3 ranks: tests/mpi/mpi_tests.sh, case probes.)
+// probe leaving the run unchanged, the 3D force and moment columns, and the CSV writer on
+// restart and on a full disk. (1 to 4 ranks: tests/mpi/mpi_tests.sh, case probes.)
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -304,4 +305,42 @@ TEST(ProbeLog, DiskFullCutsBackToTheLastWholeLine)
     EXPECT_NE(std::string(err.msg).find("last whole line"), std::string::npos) << err.msg;
     ASSERT_FALSE(text.empty());
     EXPECT_EQ(text.back(), '\n');
+}
+
+// 3D: a box in a column at its hydrostatic start (the first row and one step): the force's
+// vertical part against rho g V, no sideways force and no moment about the box's centre
+// (a set-up symmetric about it), and the 3D columns.
+TEST(Probes, ForceAndMomentOfASubmergedBoxIn3D)
+{
+    const std::string scene =
+        "scene: {name: t3, dimension: 3}\n"
+        "domain: {lo: [0, 0, 0], hi: [0.6, 0.6, 0.8]}\n"
+        "walls: {open_top: true}\n"
+        "fluid: {spacing: 0.04, rest_density: 1000, blocks: [{lo: [0, 0, 0], hi: [0.6, 0.6, 0.6]}]}\n"
+        "scheme: {name: wcsph, sound_speed: 7.75, artificial_viscosity: 0.1, "
+        "hydrostatic_start: true}\n"
+        "boundary:\n  particles: adami\n"
+        "  obstacles: [{lo: [0.2, 0.2, 0.2], hi: [0.4, 0.4, 0.36]}]\n"
+        "kernel: {h_factor: 1.5}\n"
+        "physics: {gravity: [0, 0, -1]}\n"
+        "integrator: {dt: 1.2e-3}\n"
+        "run: {end_time: 1.2e-3}\n"
+        "probes:\n  list:\n"
+        "    - {name: b, kind: force, obstacle: 0, point: [0.3, 0.3, 0.28]}\n"
+        "    - {name: p, kind: point, point: [0.1, 0.1, 0.3]}\n";
+    Csv c = read_csv(run_scene("probe_3d", scene, "") + "/t3_probes.csv");
+    ASSERT_EQ(c.rows.size(), 2u);
+    const std::vector<std::string> want = {"time", "b.fx[N]", "b.fy[N]", "b.fz[N]", "b.mx[N m]",
+                                           "b.my[N m]", "b.mz[N m]", "p.pressure[Pa]",
+                                           "p.density[kg/m^3]", "p.vx[m/s]", "p.vy[m/s]",
+                                           "p.vz[m/s]"};
+    EXPECT_EQ(c.cols, want);
+    const double b = 1000.0 * 1.0 * 0.2 * 0.2 * 0.16;
+    for (const auto &r : c.rows) {
+        EXPECT_NEAR(r[3], b, 0.05 * b);
+        EXPECT_LT(std::fabs(r[1]) + std::fabs(r[2]), 1e-9 * b);
+        for (int k = 4; k < 7; k++)
+            EXPECT_LT(std::fabs(r[(size_t)k]), 1e-9 * b * 0.1);
+        EXPECT_NEAR(r[7], 1000.0 * 0.3, 0.03 * 300.0);
+    }
 }
