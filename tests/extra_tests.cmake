@@ -7,6 +7,7 @@
 #   paraview_render   paraview/render.py on step 20; the PNG must not be blank
 #   paraview_surface  paraview/surface.py (SPH volume interpolator + contour) on step 20
 #   paraview_wcsph    the 2D wcsph dam break (wall particles, their boundary flag), check.py
+#   paraview_empty    tank_fill (no particle at step 0): check.py, render.py --range
 # Each step starts its own Xvfb on a display the server picks (run_paraview_check.sh), so the
 # steps can run in parallel. paraview_run sets up the fixture the other two read, so
 # `ctest -R paraview_render` reruns the simulation first.
@@ -26,7 +27,7 @@ endforeach()
 
 set(SPH_PV_OUT ${CMAKE_CURRENT_BINARY_DIR}/paraview_out)
 set(SPH_PV_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/run_paraview_check.sh)
-foreach(mode run render surface wcsph)
+foreach(mode run render surface wcsph empty)
   add_test(NAME paraview_${mode}
     COMMAND sh ${SPH_PV_SCRIPT} ${mode} $<TARGET_FILE:sph_driver> "${SPH_PVPYTHON}"
             "${SPH_XVFB}" "${SPH_PYTHON3}" ${PROJECT_SOURCE_DIR} ${SPH_PV_OUT})
@@ -36,3 +37,11 @@ set_tests_properties(paraview_run PROPERTIES FIXTURES_SETUP sph_paraview_out)
 set_tests_properties(paraview_render paraview_surface PROPERTIES
   FIXTURES_REQUIRED sph_paraview_out)
 # Both read the same output directory; neither writes what the other reads.
+
+# The probes' validation (bench/validation/probes.py --quick, about 10 s): point pressures,
+# the buoyancy of a submerged box and a gauge's level in the hydrostatic tank, within 2.5
+# times the full run's targets (5 % for pressure and buoyancy).
+add_test(NAME validation.probes_quick
+  COMMAND ${SPH_PYTHON3} ${PROJECT_SOURCE_DIR}/bench/validation/probes.py --quick --loose
+          --sph $<TARGET_FILE:sph_driver> --out ${CMAKE_CURRENT_BINARY_DIR}/probes_quick)
+set_tests_properties(validation.probes_quick PROPERTIES TIMEOUT 300)
