@@ -37,6 +37,8 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
+# ADMesh reads STL meshes (binary and ASCII) for geometry.shapes of type stl.
+pkg_check_modules(ADMESH REQUIRED IMPORTED_TARGET libadmesh)
 find_package(GSL REQUIRED)
 if(SPH_WITH_OPENMP)
   find_package(OpenMP REQUIRED COMPONENTS C CXX)

@@ -9,7 +9,7 @@
 # (mpicc, mpirun, h5pcc, hdf5.pc), the alternative is set back to what it was.
 set -euo pipefail
 pkgs=(build-essential cmake ninja-build pkg-config
-      libhdf5-dev libhdf5-openmpi-dev hdf5-tools libgsl-dev libyaml-dev libgtest-dev googletest
+      libhdf5-dev libhdf5-openmpi-dev hdf5-tools libgsl-dev libyaml-dev libadmesh-dev libgtest-dev googletest
       libopenmpi-dev openmpi-bin
       libmpich-dev mpich libhdf5-mpich-dev
       paraview python3-paraview xvfb xauth

@@ -54,7 +54,8 @@ static int scene_slab_axis(const scene *sc)
 
 static int scene_has_walls(const scene *sc)
 {
-    return sc->wall_particles != WALLP_NONE && (sc->box_walls || sc->nobstacles > 0);
+    return sc->wall_particles != WALLP_NONE &&
+           (sc->box_walls || sc->nobstacles > 0 || sc->nsolids > 0 /* shapes */);
 }
 
 /* Layers of wall particles: enough to fill one support unless boundary.layers says. */

@@ -23,6 +23,7 @@ LAYERS = [
     (0, "base/"),
     (1, "particles/fields"), (1, "particles/cells"), (1, "particles/decomp"),
     (1, "physics/kernels"),
+    (1, "geometry/"),           # shapes and meshes: pure functions, no state
     (2, "scene/"),
     (2, "io/files"), (2, "io/snapshot"), (2, "io/xdmf"), (2, "io/energy_log"), (2, "io/h5util"),
     (2, "io/rundir"),

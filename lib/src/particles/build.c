@@ -84,6 +84,86 @@ static int in_obstacle(const scene *sc, const double *x)
     return 0;
 }
 
+/* shapes: whether a block's lattice point x is filled (inside the block's shape, outside
+ * every solid), and its initial velocity (constant + linear + rigid rotation about the
+ * block's velocity_centre). The extra terms are added only when given, so a block without
+ * them keeps its velocity's exact bits. */
+static int shapes_fill(const scene *sc, const scene_block *b, const double *x, double *v)
+{
+    const int dim = sc->dim;
+    for (int k = 0; k < 3; k++)
+        v[k] = k < dim ? b->velocity[k] : 0.0;
+    if (sc->geom && b->shape_index >= 0 && !geom_inside(sc->geom, b->shape_index, x))
+        return 0;
+    for (int o = 0; sc->geom && o < sc->nsolids; o++)
+        if (geom_inside(sc->geom, sc->solids[o].shape_index, x))
+            return 0;
+    double r[3] = {0, 0, 0};
+    for (int k = 0; k < dim; k++)
+        r[k] = x[k] - b->velocity_centre[k];
+    const double *col[3] = {b->dv_dx, b->dv_dy, b->dv_dz};
+    for (int j = 0; j < dim; j++)
+        for (int k = 0; k < dim; k++)
+            if (col[j][k] != 0.0)
+                v[k] += r[j] * col[j][k];
+    if (b->angular_speed != 0.0) {
+        const double w = b->angular_speed;
+        if (dim == 2) {
+            v[0] -= w * r[1];
+            v[1] += w * r[0];
+        } else {
+            const double *a = b->rotation_axis;
+            v[0] += w * (a[1] * r[2] - a[2] * r[1]);
+            v[1] += w * (a[2] * r[0] - a[0] * r[2]);
+            v[2] += w * (a[0] * r[1] - a[1] * r[0]);
+        }
+    }
+    return 1;
+}
+
+/* shapes: wall particles of the solids: the domain's lattice points (domain.lo + (i + 1/2) s)
+ * inside a solid within `depth` of its surface, z slowest, x fastest, solid by solid; a
+ * point inside an earlier solid is that one's. */
+static sph_status build_solid_walls(sph_sim *sim, double depth)
+{
+    const scene *sc = &sim->sc;
+    const int dim = sc->dim;
+    const double sp = sc->spacing, zero[3] = {0, 0, 0};
+    sph_status st = SPH_OK;
+    for (int o = 0; o < sc->nsolids && st == SPH_OK; o++) {
+        const int shp = sc->solids[o].shape_index;
+        double lo[3], hi[3];
+        long i0[3] = {0, 0, 0}, i1[3] = {1, 1, 1};
+        if (geom_bounds(sc->geom, shp, lo, hi) < 0)
+            continue;
+        for (int k = 0; k < dim; k++) {
+            long nin = (long)floor((sc->domain.hi[k] - sc->domain.lo[k]) / sp + 1e-9);
+            double a = (lo[k] - sc->domain.lo[k]) / sp - 0.5, c = (hi[k] - sc->domain.lo[k]) / sp - 0.5;
+            i0[k] = a > (double)nin ? nin : (a > 0.0 ? (long)ceil(a) : 0);
+            i1[k] = c < (double)(nin - 1) ? (c < 0.0 ? 0 : (long)floor(c) + 1) : nin;
+        }
+        for (long iz = i0[2]; iz < i1[2] && st == SPH_OK; iz++)
+            for (long iy = i0[1]; iy < i1[1] && st == SPH_OK; iy++)
+                for (long ix = i0[0]; ix < i1[0] && st == SPH_OK; ix++) {
+                    const long id[3] = {ix, iy, iz};
+                    double x[3] = {0, 0, 0};
+                    for (int k = 0; k < dim; k++)
+                        x[k] = sc->domain.lo[k] + ((double)id[k] + 0.5) * sp;
+                    if (!geom_inside(sc->geom, shp, x) ||
+                        !(geom_distance(sc->geom, shp, x, NULL, NULL) > -depth))
+                        continue;
+                    int earlier = 0;
+                    for (int q = 0; q < o && !earlier; q++)
+                        earlier = geom_inside(sc->geom, sc->solids[q].shape_index, x);
+                    if (earlier)
+                        continue;
+                    if ((st = append_particle(sim, x, zero, sim->model.mass0)) == SPH_OK)
+                        ((uint8_t *)fields_data(&sim->reg, sim->f.wall))[sim->reg.n - 1] = 1;
+                }
+    }
+    return st;
+}
+
 /* scheme.hydrostatic_start: the last particle's density is that of a column at rest whose
  * free surface is the block's top (against gravity): p = rho_0 |g| depth, inverted through
  * the scheme's EOS, so the start needs no settling. */
@@ -155,6 +235,8 @@ sph_status build_walls(sph_sim *sim)
                 ((uint8_t *)fields_data(&sim->reg, sim->f.wall))[sim->reg.n - 1] = 1;
         }
     }
+    if (st == SPH_OK && sc->nsolids > 0) /* shapes */
+        st = build_solid_walls(sim, L * sp);
     return st;
 }
 
@@ -171,6 +253,7 @@ sph_status build_blocks(sph_sim *sim, build_eos_inverse density_of)
     sph_status st = SPH_OK;
     for (int bi = 0; bi < sc->nblocks && st == SPH_OK; bi++) {
         const scene_block *b = &sc->blocks[bi];
+        const size_t n0 = sim->reg.n;
         double sp = b->spacing > 0 ? b->spacing : sc->spacing;
         long nper[3];
         size_t cnt = lattice_count(&b->box, sp, sc->dim, nper);
@@ -186,12 +269,18 @@ sph_status build_blocks(sph_sim *sim, build_eos_inverse density_of)
             if (rng)
                 for (int k = 0; k < sc->dim; k++)
                     x[k] += sc->jitter * sp * (2.0 * gsl_rng_uniform(rng) - 1.0);
-            if (in_obstacle(sc, x))
+            double v[3];
+            if (in_obstacle(sc, x) || !shapes_fill(sc, b, x, v))
                 continue;
-            st = append_particle(sim, x, b->velocity, m);
+            st = append_particle(sim, x, v, m);
             if (st == SPH_OK && sc->hydrostatic_start && density_of)
                 hydrostatic_density(sim, b, x, density_of);
         }
+        if (st == SPH_OK && sim->reg.n == n0 && b->shape_index >= 0)
+            st = err_set(&sim->err, SPH_ERR_INPUT,
+                         "%s: key 'fluid.blocks.%d.shape': shape '%s' leaves no lattice point "
+                         "of the block's box filled (an empty region)",
+                         sc->file, bi, b->shape);
     }
     if (rng)
         gsl_rng_free(rng);

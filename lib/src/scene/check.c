@@ -20,6 +20,7 @@
 #include <string.h>
 
 #include "scene/keys.h"
+#include "scene/shapes.h"
 
 /* A failure of a check across keys, named where key `path` was set (pp), or at line 1 of
  * the file when it came from a default. */
@@ -142,6 +143,11 @@ static void derive_speeds(scene *s, const scene_priv *pv)
             /* the box corner highest against gravity */
             double up = g > 0.0 ? -s->gravity[a] / g : 0.0;
             top += ((up > 0.0 ? b->hi[a] : b->lo[a]) - s->floor_point[a]) * up;
+        }
+        if (k < s->nblocks) { /* shapes: a rotating or sheared block's fastest corner */
+            const double vb = scene_block_speed_bound(s, &s->blocks[k]);
+            if (vb > sqrt(vv))
+                vv = vb * vb;
         }
         vmax = sqrt(vv) > vmax ? sqrt(vv) : vmax;
         hmax = top > hmax ? top : hmax;
@@ -327,6 +333,8 @@ sph_status scene_finalize(scene *s, sph_error *err)
                             err)))
             return st;
     derive_lengths(s, pv);
+    if ((st = scene_shapes_finalize(s, err))) /* shapes: geometry.shapes, solids */
+        return st;
     if ((st = check_obstacles_have_particles(s, pv, err)))
         return st;
     derive_speeds(s, pv);

@@ -66,6 +66,29 @@ static const key_def block_keys[] = {
      .doc = "lattice spacing of this block; 0 = fluid.spacing", AT(scene_block, spacing)},
     {.path = "velocity", .type = KT_VEC, ZERO_VEC, .unit = "m/s",
      .doc = "initial velocity of the block's particles", AT(scene_block, velocity)},
+    /* shapes: the region of a block and its linear or rotating initial velocity */
+    {.path = "shape", .type = KT_STRING, .def = "\"\"", .def_doc = "\"\" (the whole box)",
+     .doc = "a name in geometry.shapes: only the box's lattice points inside it are filled",
+     AT(scene_block, shape)},
+    {.path = "velocity_centre", .type = KT_VEC, ZERO_VEC, .unit = "m",
+     .doc = "centre c of the velocity's linear and rotating parts",
+     AT(scene_block, velocity_centre)},
+    {.path = "dv_dx", .type = KT_VEC, ZERO_VEC, .unit = "1/s",
+     .doc = "velocity gradient: v = velocity + (x - c)_x dv_dx + (x - c)_y dv_dy + (x - c)_z "
+            "dv_dz + angular_speed rotation_axis x (x - c)",
+     AT(scene_block, dv_dx)},
+    {.path = "dv_dy", .type = KT_VEC, ZERO_VEC, .unit = "1/s",
+     .doc = "velocity gradient along y (see dv_dx)", AT(scene_block, dv_dy)},
+    {.path = "dv_dz", .type = KT_VEC, ZERO_VEC, .unit = "1/s",
+     .doc = "velocity gradient along z (3D; see dv_dx)", AT(scene_block, dv_dz)},
+    {.path = "angular_speed", .type = KT_DOUBLE, .def = "0", .unit = "rad/s",
+     .doc = "rigid rotation about velocity_centre (see dv_dx); right-handed about "
+            "rotation_axis", AT(scene_block, angular_speed)},
+    {.path = "rotation_axis", .type = KT_VEC, .def = "[0, 0, 1]", .def2 = "[0, 0]",
+     .def_doc = "z", .unit = "1",
+     .doc = "3D: axis of the rotation (normalised on load, not zero when angular_speed is "
+            "not); 2D: ignored, the rotation is about z",
+     AT(scene_block, rotation_axis)},
 };
 
 static const key_def obstacle_keys[] = {
@@ -122,6 +145,73 @@ const list_def obstacle_list = {LIST_OBSTACLES, "obstacle", obstacle_keys,
                                 NKEYS(obstacle_keys), offsetof(scene, obstacles),
                                 offsetof(scene, nobstacles), sizeof(scene_box)};
 
+/* shapes: geometry.shapes and boundary.solids (scene/shapes.c checks them). */
+const char *const shape_type_names[] = {"box", "sphere", "cylinder", "halfspace", "stl",
+                                        "union", "difference", "intersection", NULL};
+_Static_assert(sizeof shape_type_names / sizeof shape_type_names[0] == SHAPE_TYPE_COUNT + 1,
+               "shape types");
+
+static const key_def shape_keys[] = {
+    {.path = "name", .type = KT_STRING, .flags = KF_REQ | KF_STEM,
+     .doc = "the shape's name (letters, digits, '_' and '-'), unique in geometry.shapes",
+     AT(scene_shape, name)},
+    {.path = "type", .type = KT_ENUM, .flags = KF_REQ, .names = shape_type_names,
+     .names_what = "shape type",
+     .doc = "box {lo, hi}; sphere {centre, radius} (a disc in 2D); cylinder {centre, axis, "
+            "radius, length} (3D); halfspace {point, normal}; stl {file, scale, offset} (3D); "
+            "union, difference (the first less the others), intersection {of}",
+     AT(scene_shape, type)},
+    {.path = "lo", .type = KT_VEC, ZERO_VEC, .unit = "m", .doc = "box: lower corner",
+     AT(scene_shape, lo)},
+    {.path = "hi", .type = KT_VEC, ZERO_VEC, .unit = "m",
+     .doc = "box: upper corner (each component above lo)", AT(scene_shape, hi)},
+    {.path = "centre", .type = KT_VEC, ZERO_VEC, .unit = "m",
+     .doc = "sphere, cylinder: centre", AT(scene_shape, centre)},
+    {.path = "radius", .type = KT_DOUBLE, .def = "0", GE(0), .unit = "m",
+     .doc = "sphere, cylinder: radius (above 0)", AT(scene_shape, radius)},
+    {.path = "axis", .type = KT_VEC, ZERO_VEC, .unit = "1",
+     .doc = "cylinder: direction of its axis (any, not zero; normalised on load)",
+     AT(scene_shape, axis)},
+    {.path = "length", .type = KT_DOUBLE, .def = "0", GE(0), .unit = "m",
+     .doc = "cylinder: length along the axis, centred on centre (above 0)",
+     AT(scene_shape, length)},
+    {.path = "point", .type = KT_VEC, ZERO_VEC, .unit = "m",
+     .doc = "halfspace: a point on its plane", AT(scene_shape, point)},
+    {.path = "normal", .type = KT_VEC, ZERO_VEC, .unit = "1",
+     .doc = "halfspace: outward normal; the shape is where (x - point) . normal <= 0 "
+            "(normalised on load, not zero)",
+     AT(scene_shape, normal)},
+    {.path = "file", .type = KT_STRING, .def = "\"\"", .def_doc = "\"\"",
+     .doc = "stl: a closed triangle mesh, binary or ASCII STL, relative to the scene file",
+     AT(scene_shape, file)},
+    {.path = "scale", .type = KT_DOUBLE, .def = "1", GT(0), .unit = "1",
+     .doc = "stl: the file's coordinates are multiplied by this (e.g. 0.001 for mm)",
+     AT(scene_shape, scale)},
+    {.path = "offset", .type = KT_VEC, ZERO_VEC, .unit = "m",
+     .doc = "stl: added to the scaled coordinates", AT(scene_shape, offset)},
+    {.path = "of", .type = KT_NAMES, .def = "[]", .names = NULL, .names_what = "shape",
+     .def_doc = "[]", .doc = "union, difference, intersection: the names of the shapes "
+                            "combined (defined anywhere in the list; no cycles)",
+     AT(scene_shape, of), .off2 = offsetof(scene_shape, nof)},
+};
+
+static const key_def solid_keys[] = {
+    {.path = "shape", .type = KT_STRING, .flags = KF_REQ,
+     .doc = "a name in geometry.shapes", AT(scene_solid, shape)},
+    {.path = "restitution", .type = KT_DOUBLE, .def = "0.01", GE(0), LE(1), .unit = "1",
+     .doc = "lambda of the collision response v - (1 + lambda)(v . n) n against its surface",
+     AT(scene_solid, restitution)},
+};
+
+const list_def shape_list = {LIST_SHAPES, "shape", shape_keys, NKEYS(shape_keys),
+                             offsetof(scene, shapes), offsetof(scene, nshapes),
+                             sizeof(scene_shape)};
+const list_def solid_list = {LIST_SOLIDS, "solid", solid_keys, NKEYS(solid_keys),
+                             offsetof(scene, solids), offsetof(scene, nsolids),
+                             sizeof(scene_solid)};
+_Static_assert(NKEYS(shape_keys) <= MAX_ITEM_KEYS && NKEYS(block_keys) <= MAX_ITEM_KEYS,
+               "keys.h: MAX_ITEM_KEYS");
+
 /* The order here is the order of the dump and of the README. */
 const section_def sections[] = {
     {"scene", "identity and dimension"},
@@ -138,6 +228,8 @@ const section_def sections[] = {
     {"checks", "failure detection: the run stops with exit 1, naming the step and particle"},
     {"decomposition", "MPI slab decomposition (used when run on more than one rank)"},
     {"output", "snapshot schedule and contents"},
+    {"geometry", "named shapes: fluid block regions (fluid.blocks.N.shape) and solids "
+                 "(boundary.solids)"},
 };
 _Static_assert(sizeof sections / sizeof sections[0] == N_SECTIONS, "keys.h: N_SECTIONS");
 
@@ -362,6 +454,15 @@ const key_def top_keys[] = {
      .names_what = "output field", .def_doc = "[] (all the model has)",
      .doc = "per-particle fields written to snapshots; empty = all available",
      AT(scene, fields), .off2 = offsetof(scene, nfields)},
+
+    /* shapes */
+    {.path = "geometry.shapes", .type = KT_LIST, .list = &shape_list,
+     .doc = "named shapes, each {name, type, and the type's keys}; a shape file (stl) is read "
+            "when the scene is checked"},
+    {.path = "boundary.solids", .type = KT_LIST, .list = &solid_list,
+     .doc = "solids, each {shape, restitution}: fluid particles collide with their surface "
+            "(every scheme) and, with boundary.particles, wall particles fill them to the "
+            "wall-layer depth below their surface; fluid lattice points inside are left out"},
 };
 _Static_assert(sizeof top_keys / sizeof top_keys[0] == N_TOP, "keys.h: N_TOP");
 
@@ -502,7 +603,9 @@ static void md_row(strbuf *b, const char *path, const key_def *d)
     else if (d->def)
         sb_printf(b, "`%s`", d->def);
     sb_printf(b, " | %s | ", d->unit ? d->unit : "");
-    if (d->type == KT_ENUM || d->type == KT_NAMES) {
+    if ((d->type == KT_ENUM || d->type == KT_NAMES) && !d->names) {
+        sb_printf(b, "names of %ss", d->names_what);
+    } else if (d->type == KT_ENUM || d->type == KT_NAMES) {
         sb_printf(b, "%s", d->type == KT_ENUM ? "one of " : "any of ");
         for (int i = 0; d->names[i]; i++)
             sb_printf(b, "%s`%s`", i ? ", " : "", d->names[i]);

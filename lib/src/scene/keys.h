@@ -30,7 +30,8 @@ typedef enum key_type {
     KT_STRING, /* char[size] */
     KT_ENUM,   /* int, one of names[] */
     KT_VEC,    /* double[3], dim components read */
-    KT_NAMES,  /* output.fields: char[SCENE_MAX_FIELDS][32] plus an int count at off2 */
+    KT_NAMES,  /* output.fields: char[SCENE_MAX_FIELDS][32] plus an int count at off2;
+                  names NULL = any names of [A-Za-z0-9_-] (geometry.shapes.N.of) */
     KT_LIST    /* a list of items described by list */
 } key_type;
 
@@ -79,15 +80,19 @@ typedef struct section_def {
     const char *doc;
 } section_def;
 
-enum { LIST_PLANES, LIST_BLOCKS, LIST_EMITTERS, LIST_FORCES, LIST_OBSTACLES, N_LISTS };
-#define MAX_ITEM_KEYS 8
-#define N_TOP 65
-#define N_SECTIONS 14
+enum { LIST_PLANES, LIST_BLOCKS, LIST_EMITTERS, LIST_FORCES, LIST_OBSTACLES,
+       LIST_SHAPES, LIST_SOLIDS, /* shapes */
+       N_LISTS };
+#define MAX_ITEM_KEYS 16
+#define N_TOP 67
+#define N_SECTIONS 15
 
 /* Keys grouped by section in the order of sections[], the order of the dump and README. */
 extern const key_def top_keys[];
 extern const section_def sections[];
 extern const list_def plane_list, block_list, emitter_list, force_list, obstacle_list;
+extern const list_def shape_list, solid_list; /* shapes */
+extern const char *const shape_type_names[];
 
 /* Enum names as the YAML spells them, indexed by the enum, NULL-terminated. */
 extern const char *const kernel_names[];

@@ -458,9 +458,14 @@ static sph_status read_name_item(const vctx *c, const key_def *d, const char *pa
                      article(d->names_what), d->names_what, kind_of(e));
     const char *t = sval(e);
     int known = 0;
-    for (int i = 0; d->names[i]; i++)
+    for (int i = 0; d->names && d->names[i]; i++)
         known |= strcmp(t, d->names[i]) == 0;
-    if (!known) {
+    if (!d->names) { /* any name: a stem that fits */
+        if (!*t || stem_bad_char(t) || strlen(t) >= FIELD_NAME_LEN)
+            return vfail(c, path, nline(e), "value '%s' is not %s %s name (letters, digits, "
+                         "'_' and '-', at most %d)", t, article(d->names_what), d->names_what,
+                         FIELD_NAME_LEN - 1);
+    } else if (!known) {
         list_names(all, sizeof all, d->names);
         return vfail(c, path, nline(e), "value '%s' is not %s %s name (one of %s)", t,
                      article(d->names_what), d->names_what, all);
@@ -805,6 +810,7 @@ static sph_status parse_root(scene *s, scene_priv *pv, yaml_document_t *doc, yam
 
 static void release(scene *s)
 {
+    geom_set_free(s->geom); /* shapes */
     free(s->text);
     free(s->priv);
     memset(s, 0, sizeof *s);

@@ -12,6 +12,7 @@
 
 #include "base/common.h"
 #include "physics/kernels.h"
+#include "geometry/shape.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -64,6 +65,14 @@ typedef struct scene_block { /* a box filled on a lattice */
     scene_box box;
     double spacing;     /* m; 0 = fluid.spacing */
     double velocity[3]; /* m/s initial velocity */
+    /* shapes: fill only the lattice points inside a named shape; velocity
+     * v = velocity + sum_k (x - c)_k dv_dk + angular_speed axis x (x - c), c = velocity_centre */
+    char shape[32];            /* shape: a name in geometry.shapes; "" = the whole box */
+    double velocity_centre[3]; /* m */
+    double dv_dx[3], dv_dy[3], dv_dz[3]; /* 1/s: the velocity gradient's columns */
+    double angular_speed;      /* rad/s */
+    double rotation_axis[3];   /* unit after validation; 2D: always z */
+    int shape_index;           /* not a key: index into geom, -1 = none */
 } scene_block;
 
 typedef struct scene_emitter { /* adds particles on a lattice in `box` at `rate` */
@@ -78,6 +87,32 @@ typedef struct scene_force { /* a scheduled body acceleration, added to gravity 
     double accel[3];         /* m/s^2 */
     double start, stop;      /* s; active for start <= t < stop */
 } scene_force;
+
+/* shapes: geometry.shapes items and boundary.solids items (scene/shapes.c checks them and
+ * builds `geom`). */
+typedef enum scene_shape_type {
+    SHAPE_BOX = 0, SHAPE_SPHERE, SHAPE_CYLINDER, SHAPE_HALFSPACE, SHAPE_STL, SHAPE_UNION,
+    SHAPE_DIFFERENCE, SHAPE_INTERSECTION, SHAPE_TYPE_COUNT /* the order of geom_kind */
+} scene_shape_type;
+
+typedef struct scene_shape {
+    char name[32];
+    int type;                  /* scene_shape_type */
+    double lo[3], hi[3];       /* box */
+    double centre[3], radius;  /* sphere, cylinder */
+    double axis[3], length;    /* cylinder */
+    double point[3], normal[3]; /* half-space: solid where (x - point) . normal <= 0 */
+    char file[256];            /* stl: relative to the scene file */
+    double scale, offset[3];   /* stl: x = scale x_file + offset */
+    char of[SCENE_MAX_FIELDS][32]; /* combinations: names of the shapes combined */
+    int nof;
+} scene_shape;
+
+typedef struct scene_solid {
+    char shape[32];     /* a name in geometry.shapes */
+    double restitution; /* lambda of the collision response */
+    int shape_index;    /* not a key */
+} scene_solid;
 
 typedef struct scene {
     /* identity */
@@ -162,6 +197,13 @@ typedef struct scene {
     scene_box obstacles[SCENE_MAX_ITEMS]; /* boundary.obstacles: solid boxes of wall particles */
 
     int clamp_pressure; /* fluid.clamp_negative_pressure: p = max(0, k (rho - rho_0)) */
+
+    /* shapes (scene/shapes.c) */
+    int nshapes;
+    scene_shape shapes[SCENE_MAX_ITEMS]; /* geometry.shapes */
+    int nsolids;
+    scene_solid solids[SCENE_MAX_ITEMS]; /* boundary.solids */
+    geom_set *geom; /* not a key: the shapes built by scene_finalize (owned), NULL = none */
 
     /* failure detection (checks.*) */
     double check_energy_factor; /* 0 = off */

@@ -46,6 +46,25 @@ static int boundary_particle(const sph_sim *sim, double *x, double *v, double *v
             boundary_reflect(dim, vh, pl->normal, pl->restitution);
         hit = 1;
     }
+    /* shapes: solids, in list order; a particle inside is put back on the nearest surface
+     * point and reflected about the outward normal there. A combination's nearest point can
+     * lie inside another of its children: a few more passes settle it. */
+    for (int o = 0; o < sc->nsolids; o++) {
+        const int shp = sc->solids[o].shape_index;
+        for (int pass = 0; pass < 4; pass++) {
+            double p[3] = {0, 0, 0}, n[3] = {0, 0, 0}, xx[3] = {0, 0, 0};
+            for (int k = 0; k < dim; k++)
+                xx[k] = x[k];
+            if (!(geom_distance(sc->geom, shp, xx, p, n) < 0.0))
+                break;
+            for (int k = 0; k < dim; k++)
+                x[k] = p[k];
+            boundary_reflect(dim, v, n, sc->solids[o].restitution);
+            if (vh)
+                boundary_reflect(dim, vh, n, sc->solids[o].restitution);
+            hit = 1;
+        }
+    }
     return hit;
 }
 

@@ -3,8 +3,9 @@
  *
  * Invariants:
  * - Walls are the domain box faces (unless the scene turns them off; the face opposite
- *   gravity is open when walls.open_top) and the scene's planes, applied in that fixed
- *   order, so the result does not depend on thread count.
+ *   gravity is open when walls.open_top), the scene's planes and the surfaces of its
+ *   solids (boundary.solids, against the nearest surface point and its outward normal),
+ *   applied in that fixed order, so the result does not depend on thread count.
  * - The mechanical energy the responses change (kinetic + potential, put-back included) is
  *   summed per particle and returned as wall_loss (positive = removed). */
 #ifndef SPH_BOUNDARY_H
