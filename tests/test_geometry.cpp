@@ -680,6 +680,24 @@ run: {end_time: 1}
     }
 }
 
+// A block whose shape leaves none of its lattice points is refused at the start, naming the
+// block's shape key; so is a shape with a point on the lattice only when the rounding says so.
+TEST(GeometryRun, BlockWhoseShapeFillsNothingIsRefused)
+{
+    Sim s;
+    sph_status st = s.init_text(R"(scene: {name: empty, dimension: 2}
+domain: {lo: [0, 0], hi: [1, 1]}
+geometry: {shapes: [{name: far, type: sphere, centre: [0.8, 0.8], radius: 0.05}]}
+fluid:
+  spacing: 0.05
+  blocks: [{lo: [0, 0], hi: [0.5, 0.5], shape: far}]
+run: {end_time: 1}
+)");
+    EXPECT_EQ(st, SPH_ERR_INPUT);
+    EXPECT_NE(std::string(sph_sim_error(s.sim)).find("fluid.blocks.0.shape"), std::string::npos)
+        << sph_sim_error(s.sim);
+}
+
 std::string scene_path(const std::string &name) { return source_dir() + "/drivers/scenes/" + name; }
 
 // The shipped scenes with shapes give the same bits on 1 and 2 threads, and a restart from

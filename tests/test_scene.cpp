@@ -107,6 +107,7 @@ bool same_values(const scene &a, const scene &b)
     std::memset(y.file, 0, sizeof y.file);
     x.text = y.text = nullptr;
     x.priv = y.priv = nullptr;
+    x.geom = y.geom = nullptr; // the shapes built from the keys: compared through them
     return std::memcmp(&x, &y, sizeof x) == 0;
 }
 

@@ -6,15 +6,19 @@
  * - Every failure names the key where it was set ("FILE:LINE: key 'geometry.shapes.N.K':
  *   ..." or "--set ...").
  * - The geometry is rebuilt from the keys on every finalize (idempotent, follows --set);
- *   STL files are read here, relative to the scene file's directory.
+ *   STL files are read here, relative to the scene file's directory, and the file key
+ *   becomes the absolute path (so the resolved scene reads the same file from anywhere).
  * - What drives the cost is bounded: triangles and bytes of an STL file, the shapes one
  *   evaluation visits (combinations may share children), the lattice points a solid's
  *   wall particles are sought among. */
 #include "scene/shapes.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stddef.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "scene/keys.h"
@@ -48,10 +52,31 @@ static sph_status fail_item(const scene *s, const list_def *L, const char *lpath
     return err_set(err, SPH_ERR_INPUT, "%s:%d: key '%s': %s", s->file, pp.line, path, what);
 }
 
-static int given(const scene *s, const list_def *L, int k, const char *key)
+/* Whether a shape's key holds other than its default (a dump lists every key, so what
+ * was given is told by the value). */
+static int nondefault(const scene_shape *sh, const char *key)
 {
-    const scene_priv *pv = s->priv;
-    return pv->item[L->id][k][find_item_key(L, key)].src != SRC_DEFAULT;
+    static const struct { const char *key; size_t off; int n; } vals[] = {
+        {"lo", offsetof(scene_shape, lo), 3},         {"hi", offsetof(scene_shape, hi), 3},
+        {"centre", offsetof(scene_shape, centre), 3}, {"radius", offsetof(scene_shape, radius), 1},
+        {"axis", offsetof(scene_shape, axis), 3},     {"length", offsetof(scene_shape, length), 1},
+        {"point", offsetof(scene_shape, point), 3},   {"normal", offsetof(scene_shape, normal), 3},
+        {"offset", offsetof(scene_shape, offset), 3},
+    };
+    if (strcmp(key, "scale") == 0)
+        return sh->scale != 1.0;
+    if (strcmp(key, "file") == 0)
+        return sh->file[0] != '\0';
+    if (strcmp(key, "of") == 0)
+        return sh->nof != 0;
+    for (size_t i = 0; i < sizeof vals / sizeof vals[0]; i++)
+        if (strcmp(vals[i].key, key) == 0) {
+            const double *v = (const double *)((const char *)sh + vals[i].off);
+            for (int a = 0; a < vals[i].n; a++)
+                if (v[a] != 0.0)
+                    return 1;
+        }
+    return 0;
 }
 
 /* Normalises v (dim components) unless already of unit length; 0 when it is zero. */
@@ -94,7 +119,7 @@ static sph_status check_keys_of_type(const scene *s, int k, sph_error *err)
     const scene_shape *sh = &s->shapes[k];
     for (int j = 0; j < shape_list.nkeys; j++) {
         const char *key = shape_list.keys[j].path;
-        if (strcmp(key, "name") == 0 || strcmp(key, "type") == 0 || !given(s, &shape_list, k, key))
+        if (strcmp(key, "name") == 0 || strcmp(key, "type") == 0 || !nondefault(sh, key))
             continue;
         int reads = 0;
         for (int q = 0; q < 5 && type_keys[sh->type][q]; q++)
@@ -185,8 +210,19 @@ static sph_status build_shape(scene *s, int k, geom_set *g, sph_error *err)
                              "an STL mesh is a 3D shape (give a 3D scene)");
         if (!sh->file[0])
             return fail_item(s, &shape_list, L, k, "file", err, "an stl shape needs a file");
-        char path[1024], msg[SPH_ERRMSG_LEN / 2];
+        char path[1024], full[PATH_MAX], msg[SPH_ERRMSG_LEN / 2];
         stl_path(s, sh->file, path, sizeof path);
+        /* The key keeps the absolute path: the resolved scene (the dump, a snapshot's scene)
+         * then finds the file wherever it is read from, and finalizing again finds it too. */
+        if (!realpath(path, full))
+            return fail_item(s, &shape_list, L, k, "file", err, "cannot open STL file '%s'",
+                             path);
+        if (strlen(full) >= sizeof sh->file)
+            return fail_item(s, &shape_list, L, k, "file", err,
+                             "the STL file's absolute path '%s' is longer than %zu characters",
+                             full, sizeof sh->file - 1);
+        memcpy(path, full, strlen(full) + 1);
+        memcpy(sh->file, full, strlen(full) + 1);
         g->meshes[k] = geom_mesh_read_stl(path, sh->scale, sh->offset, SCENE_MAX_STL_TRIANGLES,
                                           SCENE_MAX_STL_BYTES, msg, sizeof msg);
         if (!g->meshes[k])

@@ -1,0 +1,14 @@
+# expect: bad_shape_stl_unreadable.yaml' cannot be read as binary or ASCII STL
+scene: {name: bad}
+domain: {lo: [0, 0, 0], hi: [1, 1, 1]}
+run: {end_time: 1}
+fluid:
+  spacing: 0.1
+  blocks:
+    - lo: [0, 0, 0]
+      hi: [0.5, 0.5, 0.5]
+geometry:
+  shapes:
+    - name: m
+      type: stl
+      file: bad_shape_stl_unreadable.yaml
