@@ -69,6 +69,17 @@ equivalence_3d)
     equivalence 3d "$scenes/dam_break_3d.yaml" 200 --set fluid.spacing=0.025 \
         --set decomposition.balance_interval=13
     ;;
+equivalence_shapes_2d)
+    # Shapes: a disc solid's wall particles (Adami) on the slab boundaries.
+    equivalence shapes_2d "$scenes/cylinder_in_tank_2d.yaml" 200 --set decomposition.axis=x \
+        --set decomposition.balance_interval=7
+    ;;
+equivalence_stl_3d)
+    # Shapes: collisions with a solid read from an STL file, across slabs (the column
+    # thrown at the pillar so that it reaches it within the steps).
+    equivalence stl_3d "$scenes/stl_obstacle_3d.yaml" 400 --set decomposition.axis=x \
+        --set decomposition.balance_interval=11 --set "fluid.blocks.0.velocity=[3,0,0]"
+    ;;
 equivalence_bounded)
     # The seed's integrator with the hand-on scan across ranks, XSPH and walls.
     equivalence bounded "$scenes/block_in_box.yaml" 200 --set decomposition.axis=y \
