@@ -477,16 +477,21 @@ geom_mesh *geom_mesh_read_stl(const char *path, double scale, const double *offs
                               size_t max_tri, size_t max_bytes, char *msg, size_t msglen)
 {
     struct stat stt;
+    /* stat before opening: a FIFO or a device must be refused, not waited on */
+    if (stat(path, &stt) != 0) {
+        snprintf(msg, msglen, "cannot open STL file '%s'", path);
+        return NULL;
+    }
+    if (!S_ISREG(stt.st_mode)) {
+        snprintf(msg, msglen, "STL file '%s' is not a regular file", path);
+        return NULL;
+    }
     FILE *f = fopen(path, "rb");
     if (!f) {
         snprintf(msg, msglen, "cannot open STL file '%s'", path);
         return NULL;
     }
     fclose(f);
-    if (stat(path, &stt) != 0 || !S_ISREG(stt.st_mode)) {
-        snprintf(msg, msglen, "STL file '%s' is not a regular file", path);
-        return NULL;
-    }
     if ((unsigned long long)stt.st_size > (unsigned long long)max_bytes) {
         snprintf(msg, msglen, "STL file '%s' has %lld bytes; the limit is %zu", path,
                  (long long)stt.st_size, max_bytes);

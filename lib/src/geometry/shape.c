@@ -330,14 +330,13 @@ int geom_bounds(const geom_set *g, int s, double *lo, double *hi)
     case GEOM_DIFFERENCE: {
         if (sh->nof == 0)
             return -1;
-        int bounded = sh->kind == GEOM_UNION ? 1 : 0, any = 0;
+        int any = 0;
         for (int i = 0; i < (sh->kind == GEOM_DIFFERENCE ? 1 : sh->nof); i++) {
             double cl[3], ch[3];
             int r = geom_bounds(g, sh->of[i], cl, ch);
             if (sh->kind == GEOM_UNION) {
                 if (r < 0)
                     continue;
-                bounded &= r;
                 for (int k = 0; k < dim; k++) {
                     lo[k] = any && lo[k] < cl[k] ? lo[k] : cl[k];
                     hi[k] = any && hi[k] > ch[k] ? hi[k] : ch[k];
@@ -360,7 +359,6 @@ int geom_bounds(const geom_set *g, int s, double *lo, double *hi)
                 return -1;
             finite &= isfinite(lo[k]) && isfinite(hi[k]);
         }
-        (void)bounded;
         return finite;
     }
     case GEOM_KIND_COUNT: break;

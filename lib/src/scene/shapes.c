@@ -23,6 +23,13 @@
 
 #include "scene/keys.h"
 
+_Static_assert((int)SHAPE_BOX == (int)GEOM_BOX && (int)SHAPE_STL == (int)GEOM_MESH &&
+                   (int)SHAPE_INTERSECTION == (int)GEOM_INTERSECTION &&
+                   (int)SHAPE_TYPE_COUNT == (int)GEOM_KIND_COUNT,
+               "scene_shape_type follows geom_kind");
+_Static_assert(SCENE_MAX_FIELDS <= GEOM_MAX_OF, "a combination's names fit geom_shape.of");
+_Static_assert(SCENE_MAX_ITEMS <= 256, "geom_set_find_cycle's marks");
+
 #ifdef __GNUC__
 __attribute__((format(printf, 7, 8)))
 #endif

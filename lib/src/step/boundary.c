@@ -55,7 +55,8 @@ static int boundary_particle(const sph_sim *sim, double *x, double *v, double *v
             double p[3] = {0, 0, 0}, n[3] = {0, 0, 0}, xx[3] = {0, 0, 0};
             for (int k = 0; k < dim; k++)
                 xx[k] = x[k];
-            if (!(geom_distance(sc->geom, shp, xx, p, n) < 0.0))
+            /* inside first: it rejects a far particle by the shape's bounds, cheaply */
+            if (!geom_inside(sc->geom, shp, xx) || !(geom_distance(sc->geom, shp, xx, p, n) < 0.0))
                 break;
             for (int k = 0; k < dim; k++)
                 x[k] = p[k];
