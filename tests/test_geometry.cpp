@@ -701,12 +701,18 @@ run: {end_time: 1}
 std::string scene_path(const std::string &name) { return source_dir() + "/drivers/scenes/" + name; }
 
 // The shipped scenes with shapes give the same bits on 1 and 2 threads, and a restart from
-// the middle equals the uninterrupted run.
+// the middle equals the uninterrupted run: the disc's wall particles, and the STL pillar
+// with a block thrown at it from beside it (so that particles hit it within the steps).
 TEST(GeometryRun, ThreadsAndRestartAreBitIdentical)
 {
-    for (const char *name : {"cylinder_in_tank_2d", "stl_obstacle_3d"}) {
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"cylinder_in_tank_2d", ""},
+        {"stl_obstacle_3d", " --set 'fluid.blocks.0.lo=[0.6,0.05,0]' --set 'fluid.blocks.0.hi=[0.8,0.35,0.2]'"
+                            " --set 'fluid.blocks.0.velocity=[3,0,0]'"}};
+    for (const auto &cs : cases) {
+        const char *name = cs.first.c_str();
         SCOPED_TRACE(name);
-        std::string f = scene_path(std::string(name) + ".yaml"), out;
+        std::string f = scene_path(cs.first + ".yaml") + cs.second, out;
         std::string a = make_temp_dir("shp1"), b = make_temp_dir("shp2"), c = make_temp_dir("shpr");
         ASSERT_EQ(run("OMP_NUM_THREADS=1 " + sph_exe() + " run " + f +
                       " --steps 40 --snapshot-every 20 --quiet --out " + a, &out), 0) << out;
