@@ -508,6 +508,7 @@ geom_mesh *geom_mesh_read_stl(const char *path, double scale, const double *offs
     stl_open(&stl, pbuf);
     if (stl_get_error(&stl) || stl.stats.number_of_facets <= 0) {
         snprintf(msg, msglen, "STL file '%s' cannot be read as binary or ASCII STL", path);
+        stl_clear_error(&stl); /* stl_close frees nothing while the error is set */
         stl_close(&stl);
         return NULL;
     }
