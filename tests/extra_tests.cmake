@@ -45,3 +45,9 @@ add_test(NAME validation.probes_quick
   COMMAND ${SPH_PYTHON3} ${PROJECT_SOURCE_DIR}/bench/validation/probes.py --quick --loose
           --sph $<TARGET_FILE:sph_driver> --out ${CMAKE_CURRENT_BINARY_DIR}/probes_quick)
 set_tests_properties(validation.probes_quick PROPERTIES TIMEOUT 300)
+# The submerged cylinder (bench/validation/cylinder.py --quick, about 10 s): the force probe
+# on a shape solid against Archimedes' buoyancy and the floor pressure, within 5 %.
+add_test(NAME validation.cylinder_quick
+  COMMAND ${SPH_PYTHON3} ${PROJECT_SOURCE_DIR}/bench/validation/cylinder.py --quick --loose
+          --sph $<TARGET_FILE:sph_driver> --out ${CMAKE_CURRENT_BINARY_DIR}/cylinder_quick)
+set_tests_properties(validation.cylinder_quick PROPERTIES TIMEOUT 300)

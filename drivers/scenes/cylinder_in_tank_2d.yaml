@@ -4,7 +4,9 @@
 # depth of its surface). Nothing should move: the test of a solid's wall particles is that
 # the water stays at rest around it with the hydrostatic pressure. Tank 0.4 m x 0.3 m,
 # water 0.25 m deep (80 x 50 lattice points at 0.005 m less the 316 inside the disc of
-# radius 0.05 m centred 0.12 m above the floor).
+# radius 0.05 m centred 0.12 m above the floor). Probes: the fluid's force on the disc
+# (Archimedes: rho g pi r^2 = 77.05 N per metre of depth, upwards) and the pressure at the
+# floor beside it (rho g 0.25 m = 2452.5 Pa), every 0.005 s into cylinder_in_tank_2d_probes.csv.
 scene:
   name: cylinder_in_tank_2d
   dimension: 2
@@ -49,3 +51,8 @@ run:
   end_time: 0.2
 output:
   interval: 0.02
+probes:
+  interval: 0.005
+  list:
+    - {name: disc, kind: force, solid: 0, point: [0.2, 0.12]}
+    - {name: floor, kind: point, point: [0.05, 0.0025]}

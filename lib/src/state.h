@@ -63,7 +63,8 @@ typedef struct particle_fields {
     int wall;      /* 1 = wall particle (boundary particles), else 0 */
     int drho;      /* continuity: d rho / dt */
     int drho_kick; /* continuity, one-stage integrators: its rate along the kick */
-    int solid;     /* wall particles: 0 = the container's walls, k = boundary.obstacles k-1 */
+    int solid;     /* wall particles: 0 = the container's walls, k = boundary.obstacles k-1,
+                      nobstacles + 1 + s = boundary.solids s */
 } particle_fields;
 
 /* What the scene runs, chosen once at init. */

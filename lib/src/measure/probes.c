@@ -264,14 +264,15 @@ static sph_status wall_forces_cb(sph_sim *sim, void *ctx)
                             : SPH_OK;
 }
 
-/* Sum over the obstacle's own wall particles of the fluid's force, and its moment about
- * q->point. */
+/* Sum over the obstacle's (or solid's) own wall particles of the fluid's force, and its
+ * moment about q->point. */
 static sph_status sample_force(sph_sim *sim, probes_state *ps, const owned *o,
                                const scene_probe *q, int have_wf, double *out)
 {
     const int dim = o->dim;
     const int64_t *solid = fields_data(&sim->reg, sim->f.solid);
-    const int64_t want = q->obstacle + 1;
+    /* the solid field: obstacle k is k + 1, boundary.solids s is nobstacles + s + 1 */
+    const int64_t want = q->solid >= 0 ? sim->sc.nobstacles + q->solid + 1 : q->obstacle + 1;
     size_t nt = 0;
     for (size_t i = o->first; i < o->end; i++)
         nt += o->wall[i] && solid[i] == want;

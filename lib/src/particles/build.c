@@ -161,6 +161,9 @@ static sph_status build_solid_walls(sph_sim *sim, double depth)
                         continue;
                     if ((st = append_particle(sim, x, zero, sim->model.mass0)) == SPH_OK)
                         ((uint8_t *)fields_data(&sim->reg, sim->f.wall))[sim->reg.n - 1] = 1;
+                    if (st == SPH_OK && sim->f.solid >= 0) /* for force probes */
+                        ((int64_t *)fields_data(&sim->reg, sim->f.solid))[sim->reg.n - 1] =
+                            sc->nobstacles + o + 1;
                 }
     }
     return st;

@@ -452,7 +452,13 @@ static sph_status check_probes(scene *s, const scene_priv *pv, sph_error *err)
                 return fail_at(s, po, path, err,
                                "a force probe sums over the obstacle's wall particles: set "
                                "boundary.particles to dynamic or adami");
-            if (q->obstacle >= s->nobstacles)
+            if (q->solid >= 0) {
+                snprintf(path, sizeof path, "probes.list.%d.solid", k);
+                if (q->solid >= s->nsolids)
+                    return fail_at(s, &pv->item[LIST_PROBES][k][find_item_key(&probe_list, "solid")],
+                                   path, err, "solid %d does not exist (boundary.solids has %d)",
+                                   q->solid, s->nsolids);
+            } else if (q->obstacle >= s->nobstacles)
                 return fail_at(s, po, path, err,
                                "obstacle %d does not exist (boundary.obstacles has %d)",
                                q->obstacle, s->nobstacles);

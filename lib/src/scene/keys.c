@@ -546,7 +546,8 @@ static const key_def probe_keys[] = {
      .names_what = "probe kind",
      .doc = "point: pressure, density and velocity at `point` (Shepard-corrected kernel "
             "interpolation over the fluid); gauge: free-surface level along `point` -> `end`; "
-            "force: force and moment of the fluid on boundary.obstacles.`obstacle`; flow: mass "
+            "force: force and moment of the fluid on boundary.obstacles.`obstacle` (or "
+            "boundary.solids.`solid`); flow: mass "
             "flow rate through the plane (`point`, `normal`)",
      AT(scene_probe, kind)},
     {.path = "point", .type = KT_VEC, ZERO_VEC, .unit = "m",
@@ -564,6 +565,10 @@ static const key_def probe_keys[] = {
     {.path = "obstacle", .type = KT_INT, .def = "0", GE(0), LT(SCENE_MAX_ITEMS),
      .doc = "force: index of the obstacle in boundary.obstacles (0 = the first)",
      AT(scene_probe, obstacle)},
+    {.path = "solid", .type = KT_INT, .def = "-1", GE(-1), LT(SCENE_MAX_ITEMS),
+     .doc = "force: index of a solid in boundary.solids (0 = the first) to measure instead of "
+            "an obstacle; -1 = none",
+     AT(scene_probe, solid)},
 };
 
 const list_def probe_list = {LIST_PROBES, "probe", probe_keys, NKEYS(probe_keys),

@@ -128,6 +128,7 @@ typedef struct scene_probe {
     double normal[3];       /* flow: the plane's normal (positive flow along it), unit after checks */
     double radius;          /* m: flow: only crossings within this distance of point; 0 = all */
     int obstacle;           /* force: index into boundary.obstacles */
+    int solid;              /* force: index into boundary.solids, or -1: the obstacle */
 } scene_probe;
 
 #define SCENE_MAX_PROBES SCENE_MAX_ITEMS
