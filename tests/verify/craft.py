@@ -29,10 +29,19 @@ BLOCK = 4 << 20
 
 
 def reseal(path):
+    """The seal of path as a faulty writer would make it: the file's own step, time and
+    particle_count where the seal can hold them (else the old seal's), its digest."""
+    with h5py.File(path, "r") as f:
+        attrs = {k: f.attrs[k] for k in ("step", "time", "particle_count") if k in f.attrs}
     with open(path, "rb") as fh:
         data = fh.read()
     head = data[:USERBLOCK].rstrip(b"\0").decode().splitlines()
     fields = dict(line.split(" ", 1) for line in head[1:])
+    for key in ("step", "particle_count"):
+        if key in attrs and int(attrs[key]) >= 0:
+            fields[key] = "%d" % int(attrs[key])
+    if "time" in attrs and np.isfinite(attrs["time"]) and float(attrs["time"]) >= 0:
+        fields["time"] = "%.17g" % float(attrs["time"])
     body = data[USERBLOCK:]
     hashes = b"".join(struct.pack("<Q", xxhash.xxh3_64_intdigest(body[i:i + BLOCK]))
                       for i in range(0, len(body), BLOCK))
