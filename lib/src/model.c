@@ -132,8 +132,16 @@ static sph_status check_costs(const scene *sc, const scheme_ops *sch, sph_error 
     const int layers = scene_wall_layers(sc, support);
     double cells = 1.0;
     for (int a = 0; a < sc->dim; a++) {
-        double len = sc->domain.hi[a] - sc->domain.lo[a] + 2.0 * layers * sc->spacing;
-        double nc = floor(len * CELLS_REACH / support);
+        /* A periodic axis: no wall layers; a period of 2 supports at least, so that the
+         * images of its two faces never overlap; its image pads. */
+        const double period = sc->domain.hi[a] - sc->domain.lo[a];
+        if (sc->periodic[a] && !(floor(period * CELLS_REACH / support) >= 2 * CELLS_REACH))
+            return scene_fail_key(sc, "domain.periodic", err,
+                                  "the period along %c, %g m, is shorter than 2 kernel "
+                                  "supports (2 x %g m, h = %g m): the limit",
+                                  'x' + a, period, support, sc->h);
+        double len = period + (sc->periodic[a] ? 0.0 : 2.0 * layers * sc->spacing);
+        double nc = floor(len * CELLS_REACH / support) + (sc->periodic[a] ? 2 * CELLS_REACH : 0);
         if (nc > (double)(1 << 20))
             return scene_fail_key(sc, hkey, err,
                                   "the grid would have %.3g cells along %c (support %g m); "
@@ -320,10 +328,12 @@ sph_status model_setup_kernels(sph_sim *sim)
     double glo[3], ghi[3];
     md->wall_layers = md->walls ? scene_wall_layers(sc, md->support) : 0;
     for (int j = 0; j < 3; j++) {
-        glo[j] = sc->domain.lo[j] - md->wall_layers * sc->spacing;
-        ghi[j] = sc->domain.hi[j] + md->wall_layers * sc->spacing;
+        /* a periodic axis: no wall layers, the images' pads instead (cells_setup_periodic) */
+        const int wl = sc->periodic[j] ? 0 : md->wall_layers;
+        glo[j] = sc->domain.lo[j] - wl * sc->spacing;
+        ghi[j] = sc->domain.hi[j] + wl * sc->spacing;
     }
-    if (!cells_setup_axis(&sim->grid, sc->dim, glo, ghi, md->support, axis))
+    if (!cells_setup_periodic(&sim->grid, sc->dim, glo, ghi, md->support, axis, sc->periodic))
         return err_set(&sim->err, SPH_ERR_INPUT,
                        "%s: the domain cannot be gridded with cells of %g m (too many cells?)",
                        sc->file, md->support);

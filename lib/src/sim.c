@@ -30,6 +30,7 @@
 #include "io/rundir.h"
 #include "model.h"
 #include "particles/build.h"
+#include "particles/initial.h"
 #include "schemes/scheme.h"
 #include "state.h"
 #include "step/boundary.h"
@@ -152,6 +153,7 @@ static sph_status build_start(sph_sim *sim)
 {
     sph_status st;
     if ((st = build_blocks(sim, sim->scheme->density_of_pressure)) != SPH_OK ||
+        (st = initial_apply(sim, sim->scheme->density_of_pressure)) != SPH_OK ||
         (st = build_walls(sim)) != SPH_OK ||
         (st = build_emit(sim, 0.0)) != SPH_OK)
         return st;

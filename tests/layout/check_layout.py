@@ -21,7 +21,7 @@ SRC = os.path.join(ROOT, "lib", "src")
 # Lower numbers are lower layers. A file may include its own layer and lower ones.
 LAYERS = [
     (0, "base/"),
-    (1, "particles/fields"), (1, "particles/cells"), (1, "particles/decomp"),
+    (1, "particles/fields"), (1, "particles/cells"), (1, "particles/decomp"), (1, "particles/periodic"),
     (1, "physics/kernels"),
     (2, "scene/"),
     (2, "io/files"), (2, "io/snapshot"), (2, "io/xdmf"), (2, "io/energy_log"), (2, "io/h5util"),
@@ -31,7 +31,7 @@ LAYERS = [
     (5, "schemes/"),
     (6, "step/"),
     (7, "integrators/"),
-    (8, "particles/build"), (8, "io/checkpoint"),
+    (8, "particles/build"), (8, "particles/initial"), (8, "io/checkpoint"),
     (9, "model"),
     (10, "sim"),
 ]

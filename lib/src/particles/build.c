@@ -117,8 +117,9 @@ sph_status build_walls(sph_sim *sim)
          * (none above the open top). */
         long cnt[3] = {1, 1, 1}, nin[3] = {0, 0, 0}, nlo[3] = {0, 0, 0}, idx[3] = {0, 0, 0};
         for (int k = 0; k < dim; k++) {
-            int open_hi = sc->box_open_top && sim->model.zhat[k] > 0.5;
-            int open_lo = sc->box_open_top && sim->model.zhat[k] < -0.5;
+            /* a periodic axis has no walls: no layers beyond its faces */
+            int open_hi = (sc->box_open_top && sim->model.zhat[k] > 0.5) || sc->periodic[k];
+            int open_lo = (sc->box_open_top && sim->model.zhat[k] < -0.5) || sc->periodic[k];
             nin[k] = (long)floor((sc->domain.hi[k] - sc->domain.lo[k]) / sp + 1e-9);
             nlo[k] = open_lo ? 0 : L;
             cnt[k] = nlo[k] + nin[k] + (open_hi ? 0 : L);

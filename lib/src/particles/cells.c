@@ -15,6 +15,12 @@ int cells_setup(cells_grid *g, int dim, const double *lo, const double *hi, doub
 int cells_setup_axis(cells_grid *g, int dim, const double *lo, const double *hi, double support,
                      int slab_axis)
 {
+    return cells_setup_periodic(g, dim, lo, hi, support, slab_axis, NULL);
+}
+
+int cells_setup_periodic(cells_grid *g, int dim, const double *lo, const double *hi,
+                         double support, int slab_axis, const int *periodic)
+{
     memset(g, 0, sizeof *g);
     if ((dim != 2 && dim != 3) || !(support > 0) || slab_axis < 0 || slab_axis >= dim)
         return 0;
@@ -34,6 +40,16 @@ int cells_setup_axis(cells_grid *g, int dim, const double *lo, const double *hi,
             g->lo[k] = lo[k];
             g->size[k] = len / nc;
             g->inv_size[k] = nc / len;
+            if (periodic && periodic[k]) {
+                /* the images' layers beyond both faces, on the same cell edges */
+                if (nc < 2 * CELLS_REACH)
+                    return 0;
+                g->pad[k] = CELLS_REACH;
+                g->period[k] = len;
+                g->plo[k] = lo[k];
+                g->n[k] += 2 * CELLS_REACH;
+                g->lo[k] = lo[k] - CELLS_REACH * g->size[k];
+            }
         } else {
             g->n[k] = 1;
             g->size[k] = 1;

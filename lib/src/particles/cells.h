@@ -16,7 +16,10 @@
  *   then ids ascending inside each cell. The order depends only on positions and ids, never
  *   on the previous order or the thread count, so a restart or a different decomposition
  *   gets the same order.
- * - After cells_sort + fields_permute, cell c holds particles [start[c], start[c+1]). */
+ * - After cells_sort + fields_permute, cell c holds particles [start[c], start[c+1]).
+ * - A periodic axis (cells_setup_periodic) has a whole number of cells per period and
+ *   CELLS_REACH image layers beyond each face (pad[k]): the particles live in the layers
+ *   [pad, n - pad), their periodic images (particles/periodic) in the pads. */
 #ifndef SPH_CELLS_H
 #define SPH_CELLS_H
 
@@ -44,6 +47,10 @@ typedef struct cells_grid {
     uint32_t *perm;     /* new index -> old index */
     uint32_t *tmp;      /* scratch, cap */
     size_t cap;
+    /* periodic axes (cells_setup_periodic): pad layers each side (0 if not periodic), the
+     * period and the domain's lower face */
+    int pad[3];
+    double period[3], plo[3];
 } cells_grid;
 
 /* Grid over [lo, hi] with cells no smaller than support / CELLS_REACH. 0 on bad input or
@@ -52,6 +59,11 @@ int cells_setup(cells_grid *g, int dim, const double *lo, const double *hi, doub
 /* The same with the slab axis (numbered slowest) given: 0 = x, 1 = y, 2 = z. */
 int cells_setup_axis(cells_grid *g, int dim, const double *lo, const double *hi, double support,
                      int slab_axis);
+/* The same with the axes where periodic[k] != 0 periodic over [lo[k], hi[k]): at least
+ * 2 CELLS_REACH cells per period (0 otherwise), and CELLS_REACH image layers added beyond
+ * each of their faces. periodic may be NULL. */
+int cells_setup_periodic(cells_grid *g, int dim, const double *lo, const double *hi,
+                         double support, int slab_axis, const int *periodic);
 void cells_free(cells_grid *g);
 
 /* Compute g->perm (to (cell, id) order) and g->cell, g->start for n particles with

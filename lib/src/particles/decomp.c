@@ -24,6 +24,10 @@ void decomp_free(decomp_state *dc)
 {
     free(dc->bounds);
     dc->bounds = NULL;
+    periodic_free(&dc->per);
+    free(dc->hmap);
+    dc->hmap = NULL;
+    dc->hmap_cap = 0;
 }
 
 /* ---------------------------------------------------------------- ownership */
@@ -92,13 +96,17 @@ int decomp_split(const int64_t *hist, int nlayers, int P, int min_layers, int *b
 
 static sph_status set_bounds_from(decomp_state *dc, int64_t *hist)
 {
-    const int P = dc->nranks, L = dc->grid->nlayers;
+    /* A periodic slab axis: the pad layers of the images belong to no rank. */
+    const int pad = dc->grid->pad[dc->slab_axis];
+    const int P = dc->nranks, L = dc->grid->nlayers - 2 * pad;
     /* One rank needs no halo, so any grid will do. */
-    if (!decomp_split(hist, L, P, P > 1 ? CELLS_REACH : 1, dc->bounds))
+    if (!decomp_split(hist + pad, L, P, P > 1 ? CELLS_REACH : 1, dc->bounds))
         return err_set(dc->err, SPH_ERR_INPUT,
                        "%s: %d ranks need at least %d cell layers along the slab axis, the grid has "
                        "%d (cells of %g m); use fewer ranks or a larger domain",
                        dc->file, P, P * CELLS_REACH, L, dc->grid->size[dc->slab_axis]);
+    for (int r = 0; r <= P && pad; r++)
+        dc->bounds[r] += pad;
     dc->layer_lo = dc->bounds[dc->rank];
     dc->layer_hi = dc->bounds[dc->rank + 1];
     dc->cell_lo = (size_t)dc->layer_lo * dc->grid->layer_cells;
@@ -145,6 +153,15 @@ static sph_status init_bounds(decomp_state *dc, int spread)
 {
     dc->nranks = comm_size();
     dc->rank = comm_rank();
+    /* Periodic axes: images made here, except across the slab axis under several ranks,
+     * where the halo exchange wraps. */
+    dc->per.on = 0;
+    for (int k = 0; k < 3; k++) {
+        dc->per.local[k] = k < dc->dim && dc->grid->pad[k] &&
+                           (k != dc->slab_axis || dc->nranks == 1);
+        dc->per.on |= k < dc->dim && dc->grid->pad[k];
+    }
+    dc->per.wrap_slab = dc->nranks > 1 && dc->grid->pad[dc->slab_axis];
     free(dc->bounds);
     dc->bounds = calloc((size_t)dc->nranks + 1, sizeof *dc->bounds);
     int64_t *hist = calloc((size_t)dc->grid->nlayers, sizeof *hist);
@@ -256,8 +273,9 @@ static sph_status exchange(decomp_state *dc, fields_sel sel, void **from_lo, siz
                            void **from_hi, size_t *n_hi)
 {
     fields_registry *r = dc->reg;
-    const int below = dc->rank > 0 ? dc->rank - 1 : -1;
-    const int above = dc->rank < dc->nranks - 1 ? dc->rank + 1 : -1;
+    const int wrap = dc->per.wrap_slab, P = dc->nranks;
+    const int below = dc->rank > 0 ? dc->rank - 1 : (wrap ? P - 1 : -1);
+    const int above = dc->rank < P - 1 ? dc->rank + 1 : (wrap ? 0 : -1);
     /* The grid indexes the current local array: owned only in the halo build, the whole
      * [halo | owned | halo] array in a refresh; either way the starts of my boundary layers
      * are the indices of the particles to send. */
@@ -291,9 +309,46 @@ static sph_status exchange(decomp_state *dc, fields_sel sel, void **from_lo, siz
     return comm_agree(st, dc->err);
 }
 
+/* The halo that crossed the wrap of a periodic slab axis: positions shifted by the period
+ * (the first rank's halo below, the last rank's above), and the map of the records. */
+static sph_status wrap_halo(decomp_state *dc)
+{
+    fields_registry *r = dc->reg;
+    const size_t nlo = dc->halo_lo, nhi = dc->halo_hi, own = dc->n_owned;
+    const int k = dc->slab_axis, dim = dc->dim;
+    double *x = fields_data(r, dc->f_pos);
+    if (dc->rank == 0)
+        for (size_t i = 0; i < nlo; i++)
+            x[i * (size_t)dim + k] = periodic_image(dc->grid, k, x[i * (size_t)dim + k], -1);
+    if (dc->rank == dc->nranks - 1)
+        for (size_t i = nlo + own; i < nlo + own + nhi; i++)
+            x[i * (size_t)dim + k] = periodic_image(dc->grid, k, x[i * (size_t)dim + k], 1);
+    if (nlo + nhi > dc->hmap_cap) {
+        size_t cap = nlo + nhi + 64;
+        size_t *m = realloc(dc->hmap, cap * sizeof *m);
+        if (!m)
+            return err_set(dc->err, SPH_ERR_RUNTIME, "out of memory (halo)");
+        dc->hmap = m;
+        dc->hmap_cap = cap;
+    }
+    for (size_t i = 0; i < nlo; i++)
+        dc->hmap[i] = i;
+    for (size_t i = 0; i < nhi; i++)
+        dc->hmap[nlo + i] = nlo + own + i;
+    return SPH_OK;
+}
+
 sph_status decomp_halo_build(decomp_state *dc)
 {
     dc->halo_lo = dc->halo_hi = 0;
+    if (dc->per.on) {
+        int f_id = fields_find(dc->reg, "id");
+        sph_status ps = SPH_OK;
+        if (f_id < 0 || !periodic_build(&dc->per, dc->reg, dc->grid, dc->f_pos, f_id))
+            ps = err_set(dc->err, SPH_ERR_RUNTIME, "out of memory (periodic images)");
+        if ((ps = comm_agree(ps, dc->err)) != SPH_OK)
+            return ps;
+    }
     dc->n_owned = dc->reg->n;
     if (dc->nranks <= 1)
         return SPH_OK;
@@ -312,6 +367,9 @@ sph_status decomp_halo_build(decomp_state *dc)
             fields_unpack(r, halo, hi, nhi, nlo + own);
             dc->halo_lo = nlo;
             dc->halo_hi = nhi;
+            periodic_shifted(&dc->per, nlo);
+            if (dc->per.wrap_slab)
+                st = wrap_halo(dc);
         }
     }
     free(lo);
@@ -319,8 +377,34 @@ sph_status decomp_halo_build(decomp_state *dc)
     return comm_agree(st, dc->err);
 }
 
+void decomp_wrap(decomp_state *dc)
+{
+    if (dc->per.on)
+        periodic_wrap(dc->grid, fields_data(dc->reg, dc->f_pos), dc->reg->n);
+}
+
+sph_status decomp_permuted(decomp_state *dc, const uint32_t *perm)
+{
+    sph_status st = SPH_OK;
+    if (!periodic_permuted(&dc->per, perm, dc->reg->n))
+        st = err_set(dc->err, SPH_ERR_RUNTIME, "out of memory (periodic images)");
+    if (dc->per.wrap_slab && st == SPH_OK) {
+        size_t *inv = malloc(sizeof *inv * (dc->reg->n ? dc->reg->n : 1));
+        if (!inv)
+            return err_set(dc->err, SPH_ERR_RUNTIME, "out of memory (halo)");
+        for (size_t i = 0; i < dc->reg->n; i++)
+            inv[perm[i]] = i;
+        for (size_t q = 0; q < dc->halo_lo + dc->halo_hi; q++)
+            dc->hmap[q] = inv[dc->hmap[q]];
+        free(inv);
+    }
+    return st;
+}
+
 sph_status decomp_halo_refresh(decomp_state *dc, const int *fields, int nfields)
 {
+    /* The images first: the halo sent next holds this rank's images too. */
+    periodic_refresh(&dc->per, dc->reg, fields, nfields);
     if (dc->nranks <= 1)
         return SPH_OK;
     void *lo, *hi;
@@ -330,7 +414,14 @@ sph_status decomp_halo_refresh(decomp_state *dc, const int *fields, int nfields)
     if (st == SPH_OK && (nlo != dc->halo_lo || nhi != dc->halo_hi))
         st = err_set(dc->err, SPH_ERR_RUNTIME, "halo refresh: %zu/%zu particles arrived, "
                      "%zu/%zu expected", nlo, nhi, dc->halo_lo, dc->halo_hi);
-    if (st == SPH_OK) {
+    if (st == SPH_OK && dc->per.wrap_slab) {
+        /* the records in the order they were built, into where the re-sort put them */
+        const size_t rb = fields_record_bytes(dc->reg, sel);
+        for (size_t q = 0; q < nlo; q++)
+            fields_unpack(dc->reg, sel, (const char *)lo + q * rb, 1, dc->hmap[q]);
+        for (size_t q = 0; q < nhi; q++)
+            fields_unpack(dc->reg, sel, (const char *)hi + q * rb, 1, dc->hmap[nlo + q]);
+    } else if (st == SPH_OK) {
         fields_unpack(dc->reg, sel, lo, nlo, 0);
         fields_unpack(dc->reg, sel, hi, nhi, dc->reg->n - nhi);
     }
@@ -341,11 +432,12 @@ sph_status decomp_halo_refresh(decomp_state *dc, const int *fields, int nfields)
 
 void decomp_halo_strip(decomp_state *dc)
 {
-    if (dc->nranks <= 1 || (dc->halo_lo == 0 && dc->halo_hi == 0))
-        return;
-    fields_move_range(dc->reg, dc->halo_lo, 0, dc->n_owned);
-    dc->reg->n = dc->n_owned;
-    dc->halo_lo = dc->halo_hi = 0;
+    if (dc->nranks > 1 && (dc->halo_lo != 0 || dc->halo_hi != 0)) {
+        fields_move_range(dc->reg, dc->halo_lo, 0, dc->n_owned);
+        dc->reg->n = dc->n_owned;
+        dc->halo_lo = dc->halo_hi = 0;
+    }
+    periodic_strip(&dc->per, dc->reg);
 }
 
 sph_status decomp_gather(decomp_state *dc, unsigned mask, fields_registry *out)

@@ -11,13 +11,17 @@
  *   rank+1], each part in (cell, id) order, which is the global order of those particles:
  *   every neighbour sum runs over the same particles in the same order as on one rank.
  *   Halo copies are dropped (decomp_halo_strip) before the integrator sees the particles.
- * - With one rank every call is a no-op or an identity, at no cost. */
+ * - With one rank every call is a no-op or an identity, at no cost.
+ * - Periodic axes (particles/periodic): the owned block is the owned particles and their
+ *   images; a periodic slab axis under several ranks joins the last rank to the first in
+ *   the exchange, what crosses the wrap arriving shifted by the period. */
 #ifndef SPH_DECOMP_H
 #define SPH_DECOMP_H
 
 #include "base/common.h"
 #include "particles/cells.h"
 #include "particles/fields.h"
+#include "particles/periodic.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -40,6 +44,11 @@ typedef struct decomp_state {
     int f_pos, dim;
     const char *file; /* the scene file, for messages */
     sph_error *err;
+    /* periodic boundaries: the images, and where the halo records across the wrap went
+     * (hmap[k]: local index of received record k, below then above) */
+    periodic_state per;
+    size_t *hmap;
+    size_t hmap_cap;
 } decomp_state;
 
 /* Points the decomposition at the particles it distributes (before decomp_init). */
@@ -73,6 +82,11 @@ int decomp_owns(const decomp_state *dc, const double *x);
 /* Rank 0 receives every rank's particles (fields with any of `mask`) in global order into
  * `out` (initialised here with the same fields); other ranks get an empty registry. */
 sph_status decomp_gather(decomp_state *dc, unsigned mask, fields_registry *out);
+/* Wraps the owned positions into the domain along the periodic axes (before migration and
+ * sorting). */
+void decomp_wrap(decomp_state *dc);
+/* The local array was permuted by the re-sort after the halo build (perm: new -> old). */
+sph_status decomp_permuted(decomp_state *dc, const uint32_t *perm);
 /* Keep only the particles this rank owns (after every rank read or made all of them). */
 void decomp_keep_own(decomp_state *dc);
 

@@ -309,6 +309,88 @@ static void derive_lengths(scene *s, const scene_priv *pv)
             s->floor_point[a] = a < s->dim ? s->domain.lo[a] : 0.0;
 }
 
+/* ------------------------------------------------------------------------------------ */
+/* Periodic boundaries (domain.periodic) and the analytic initial velocity                 */
+
+/* A periodic axis has no wall on its faces: no wall plane facing along it, no open top on
+ * it; a block spanning its whole period continues its lattice across the wrap. The
+ * initial velocity field's own needs. Sets s->periodic. */
+static sph_status check_periodic(scene *s, const scene_priv *pv, sph_error *err)
+{
+    char path[128], x[40], y[40];
+    for (int a = 0; a < 3; a++)
+        s->periodic[a] = 0;
+    for (int q = 0; q < s->nperiodic; q++) {
+        const int a = s->periodic_axes[q][0] - 'x';
+        if (a >= s->dim)
+            return scene_fail_key(s, "domain.periodic", err, "axis %c does not exist in %dD",
+                                  axis_name[a], s->dim);
+        s->periodic[a] = 1;
+    }
+    for (int a = 0; a < s->dim; a++) {
+        if (!s->periodic[a])
+            continue;
+        double g2 = 0.0;
+        for (int b = 0; b < s->dim; b++)
+            g2 += s->gravity[b] * s->gravity[b];
+        if (s->box_walls && s->box_open_top && fabs(s->gravity[a]) > 1e-12 * sqrt(g2))
+            return scene_fail_key(s, "walls.open_top", err,
+                                  "the open top lies on periodic axis %c (domain.periodic), "
+                                  "which has no faces to leave open",
+                                  axis_name[a]);
+        for (int p = 0; p < s->nplanes; p++)
+            if (fabs(s->planes[p].normal[a]) > 1e-12) {
+                snprintf(path, sizeof path, "walls.planes.%d.normal", p);
+                return fail_at(s, &pv->item[LIST_PLANES][p][find_item_key(&plane_list, "normal")],
+                               path, err,
+                               "the wall plane faces along periodic axis %c (domain.periodic): "
+                               "a periodic axis has no walls",
+                               axis_name[a]);
+            }
+        const double L = s->domain.hi[a] - s->domain.lo[a];
+        for (int k = 0; k < s->nblocks; k++) {
+            const scene_block *b = &s->blocks[k];
+            const double sp = b->spacing > 0 ? b->spacing : s->spacing, c = L / sp;
+            const int spans = b->box.hi[a] - b->box.lo[a] > L - 1e-9 * L;
+            if (spans && fabs(c - floor(c + 0.5)) > 1e-6) {
+                snprintf(path, sizeof path, "fluid.blocks.%d.hi", k);
+                fmt_num(x, sizeof x, L);
+                fmt_num(y, sizeof y, sp);
+                return fail_at(s, &pv->item[LIST_BLOCKS][k][find_item_key(&block_list, "hi")],
+                               path, err,
+                               "the block spans periodic axis %c, whose period %s m is not a "
+                               "whole number of spacings %s m: its lattice would not continue "
+                               "across the wrap",
+                               axis_name[a], x, y);
+            }
+        }
+    }
+    if (s->initial_velocity == SCENE_INITIAL_TAYLOR_GREEN) {
+        if (!s->periodic[0] || !s->periodic[1])
+            return scene_fail_key(s, "fluid.initial_velocity", err,
+                                  "taylor_green needs a domain periodic in x and y "
+                                  "(domain.periodic: [x, y])");
+        const double lx = s->domain.hi[0] - s->domain.lo[0], ly = s->domain.hi[1] - s->domain.lo[1];
+        if (fabs(lx - ly) > 1e-9 * lx) {
+            fmt_num(x, sizeof x, lx);
+            fmt_num(y, sizeof y, ly);
+            return scene_fail_key(s, "fluid.initial_velocity", err,
+                                  "taylor_green needs equal x and y periods, the domain's are "
+                                  "%s m and %s m",
+                                  x, y);
+        }
+        if (!(s->initial_amplitude > 0.0))
+            return scene_fail_key(s, "fluid.initial_amplitude", err,
+                                  "fluid.initial_velocity taylor_green needs an amplitude "
+                                  "above 0");
+        /* the speed check's reference and the derived sound speed see the field */
+        s->expected_speed += s->initial_amplitude;
+        if (pv->c0_given <= 0.0 && s->sound_speed < 10.0 * s->initial_amplitude)
+            s->sound_speed = 10.0 * s->initial_amplitude;
+    }
+    return SPH_OK;
+}
+
 sph_status scene_finalize(scene *s, sph_error *err)
 {
     scene_priv *pv = s->priv;
@@ -330,6 +412,8 @@ sph_status scene_finalize(scene *s, sph_error *err)
     if ((st = check_obstacles_have_particles(s, pv, err)))
         return st;
     derive_speeds(s, pv);
+    if ((st = check_periodic(s, pv, err)))
+        return st;
     derive_checks(s, pv);
     s->alpha_clamp_tol = 1e-9;
     return check_limits(s, pv, err);

@@ -153,6 +153,14 @@ const key_def top_keys[] = {
      .doc = "lower corner of the domain", AT(scene, domain.lo)},
     {.path = "domain.hi", .type = KT_VEC, .flags = KF_REQ, .unit = "m",
      .doc = "upper corner of the domain (each component above lo)", AT(scene, domain.hi)},
+    {.path = "domain.periodic", .type = KT_NAMES, .def = "[]",
+     .names = (const char *const[]){"x", "y", "z", NULL}, .names_what = "axis",
+     .def_doc = "[] (none)",
+     .doc = "axes along which the domain is periodic, e.g. [x]: what leaves through one face "
+            "re-enters through the other and neighbours are found across; such an axis has no "
+            "walls (walls.box walls the other axes only; no wall plane may face along it); "
+            "the period must be at least 2 kernel supports",
+     AT(scene, periodic_axes), .off2 = offsetof(scene, nperiodic)},
 
     {.path = "walls.box", .type = KT_BOOL, .def = "true",
      .doc = "walls on every face of the domain", AT(scene, box_walls)},
@@ -196,6 +204,18 @@ const key_def top_keys[] = {
     {.path = "fluid.emitters", .type = KT_LIST, .list = &emitter_list,
      .doc = "sources adding particles over time, each {lo, hi, spacing, velocity, rate, "
             "start, stop}"},
+
+    /* the analytic initial velocity field */
+    {.path = "fluid.initial_velocity", .type = KT_ENUM, .def = "none",
+     .names = (const char *const[]){"none", "taylor_green", NULL},
+     .names_what = "initial velocity field",
+     .doc = "analytic velocity field set on every fluid particle after the lattice is built: "
+            "taylor_green = the Taylor-Green vortex u = -U cos(2 pi x/L) sin(2 pi y/L), v = U "
+            "sin(2 pi x/L) cos(2 pi y/L) over a domain periodic in x and y with L = the x "
+            "period = the y period (wcsph: with its pressure, through the EOS, as the density)",
+     AT(scene, initial_velocity)},
+    {.path = "fluid.initial_amplitude", .type = KT_DOUBLE, .def = "0", GE(0), .unit = "m/s",
+     .doc = "U of fluid.initial_velocity", AT(scene, initial_amplitude)},
 
     {.path = "kernel.h", .type = KT_DOUBLE, .flags = KF_DERIVED, .def = "0", GE(0),
      .unit = "m", .def_doc = "0 (= h_factor * fluid.spacing)",

@@ -47,6 +47,8 @@ typedef enum scene_wall_particles {
     WALLP_COUNT
 } scene_wall_particles;
 
+enum { SCENE_INITIAL_NONE = 0, SCENE_INITIAL_TAYLOR_GREEN = 1 }; /* fluid.initial_velocity */
+
 #define SCENE_MAX_ITEMS 32
 #define SCENE_MAX_FIELDS 16
 
@@ -174,6 +176,13 @@ typedef struct scene {
     /* decomposition.* (MPI) */
     int slab_axis;        /* 0 = auto (longest), 1 = x, 2 = y, 3 = z */
     long balance_interval; /* steps; 0 = only at the start */
+
+    /* periodic boundaries and the analytic initial velocity (domain.periodic, fluid.initial_*) */
+    char periodic_axes[SCENE_MAX_FIELDS][32]; /* domain.periodic: axis names */
+    int nperiodic;
+    int periodic[3];          /* not a key: 1 on a periodic axis (derived by finalize) */
+    int initial_velocity;     /* fluid.initial_velocity: SCENE_INITIAL_* */
+    double initial_amplitude; /* fluid.initial_amplitude U, m/s */
 
     void *priv; /* parser-private: per-key provenance for scene_dump (owned) */
 } scene;

@@ -14,6 +14,8 @@ static int boundary_particle(const sph_sim *sim, double *x, double *v, double *v
     int hit = 0;
     if (sc->box_walls) {
         for (int k = 0; k < dim; k++) {
+            if (sc->periodic[k]) /* no walls: the rate evaluation wraps */
+                continue;
             /* The open face is the one gravity points away from. */
             int open_hi = sc->box_open_top && sim->model.zhat[k] > 0.5;
             int open_lo = sc->box_open_top && sim->model.zhat[k] < -0.5;

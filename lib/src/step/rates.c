@@ -12,6 +12,7 @@ static sph_status prepare(sph_sim *sim)
     decomp_state *dc = &sim->dc;
     double t0 = now_seconds();
     sph_status st = SPH_OK;
+    decomp_wrap(dc); /* periodic axes: positions back into the domain, before any binning */
     if (dc->nranks > 1) {
         long every = sim->sc.balance_interval;
         if (every > 0 && sim->clock.step % every == 0 && dc->balanced_step != sim->clock.step) {
@@ -42,8 +43,10 @@ static sph_status prepare(sph_sim *sim)
             size_t i = 0;
             while (i < r->n && sim->grid.perm[i] == i)
                 i++;
-            if (i < r->n)
+            if (i < r->n) {
                 fields_permute(r, sim->grid.perm, FIELD_SORT);
+                st = decomp_permuted(dc, sim->grid.perm);
+            }
         }
     }
     /* Outside the branch: a rank without halo particles takes part in the verdict too. */
