@@ -15,7 +15,8 @@ if(SPH_HAVE_MPI)
     COMMAND ctest --test-dir ${SPH_NOMPI_DIR} --output-on-failure)
   set_tests_properties(mpi.without_mpi_suite PROPERTIES FIXTURES_REQUIRED nompi TIMEOUT 1200 LABELS mpi)
   foreach(case equivalence_2d equivalence_3d equivalence_bounded equivalence_rk4_emitter
-               equivalence_adaptive_leapfrog equivalence_wcsph equivalence_wcsph_dynamic_rk4 halo migration balance restart failure
+               equivalence_adaptive_leapfrog equivalence_wcsph equivalence_wcsph_dynamic_rk4
+               equivalence_periodic halo migration balance restart failure
                parallel_snapshot verify)
     set(extra "")
     if(case MATCHES "^equivalence")

@@ -91,6 +91,40 @@ equivalence_wcsph)
     equivalence wcsph "$scenes/dam_break_2d_wcsph.yaml" 200 --set decomposition.axis=x \
         --set decomposition.balance_interval=7
     ;;
+equivalence_periodic)
+    # Periodic boundaries (and their restart across rank counts): the slab axis periodic (the last rank's halo wraps to the first,
+    # two ranks are each other's neighbours on both sides), a periodic axis across the slabs
+    # with Adami walls on the others, and a fully periodic 3D box (images of images).
+    # (each in its own directory: the runs of one scene would share ref/ and pN/)
+    in_dir() { mkdir -p "$1" && (cd "$1" && shift && "$@") || exit 1; }
+    in_dir slab equivalence periodic_slab "$scenes/taylor_green_2d.yaml" 200 \
+        --set decomposition.axis=x --set decomposition.balance_interval=7
+    in_dir chx equivalence periodic_channel_x "$scenes/poiseuille_2d.yaml" 100 \
+        --set decomposition.axis=x
+    in_dir chy equivalence periodic_channel_y "$scenes/poiseuille_2d.yaml" 100 \
+        --set decomposition.axis=y --set integrator.name=rk4
+    cat > tg3d.yaml <<'Y'
+scene: {name: tg3d, dimension: 3}
+domain: {lo: [0, 0, 0], hi: [0.5, 0.5, 0.8], periodic: [x, y, z]}
+fluid: {spacing: 0.05, jitter: 0.2, rest_density: 1000, initial_velocity: taylor_green,
+        initial_amplitude: 1, blocks: [{lo: [0, 0, 0], hi: [0.5, 0.5, 0.8]}]}
+scheme: {name: wcsph, kernel: wendland_c2, sound_speed: 10, artificial_viscosity: 0.2,
+         density: summation}
+kernel: {h_factor: 1.3}
+physics: {gravity: [0, 0, 0]}
+integrator: {name: rk4, dt: 2.0e-3}
+run: {end_time: 1}
+Y
+    equivalence periodic_3d tg3d.yaml 40 --set decomposition.axis=z
+    # A periodic run written by 2 ranks restarts on 3 and on 1 and continues exactly.
+    tg="$scenes/taylor_green_2d.yaml"
+    run 2 full "$tg" --steps 40 --snapshot-every 20 --set decomposition.axis=x > /dev/null || fail "2 ranks"
+    run 3 r3 --restart full/taylor_green_2d_000020.h5 --steps 20 --snapshot-every 20 > /dev/null || fail "restart on 3"
+    run 0 r1 --restart full/taylor_green_2d_000020.h5 --steps 20 --snapshot-every 20 > /dev/null || fail "restart on 1"
+    same_h5 full/taylor_green_2d_000040.h5 r3/taylor_green_2d_000040.h5
+    same_h5 full/taylor_green_2d_000040.h5 r1/taylor_green_2d_000040.h5
+    echo "periodic restart: 2 ranks -> 3 ranks and -> 1 rank continue bit-identically"
+    ;;
 equivalence_wcsph_dynamic_rk4)
     # Dynamic walls, summed density and a multi-stage integrator, in 3D with an obstacle.
     cat > column3d.yaml <<'Y'
