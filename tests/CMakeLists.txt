@@ -32,3 +32,5 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/api/api_tests.cmake)
 # self-contained (tests/layout/check_layout.py, docs/DESIGN.md).
 find_program(SPH_LAYOUT_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 add_test(NAME layout.dependency_rules COMMAND ${SPH_LAYOUT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layout.py)
+# Quick runs of the periodic validation cases (Taylor-Green, Poiseuille) against loose bounds.
+include(${CMAKE_CURRENT_SOURCE_DIR}/validation_tests.cmake)

@@ -41,6 +41,6 @@ integrator:
   # Acoustic CFL c_0 dt / h = 0.17; the viscous limit 0.125 h^2 / nu = 1.8e-3 s.
   dt: 6.0e-4
 run:
-  end_time: 8.0
+  end_time: 7.0
 output:
   interval: 0.5
