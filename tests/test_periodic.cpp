@@ -15,6 +15,7 @@
 #include "particles/initial.h"
 #include "particles/periodic.h"
 #include "physics/kernels.h"
+#include "schemes/wcsph_pairs.h"
 #include "state.h"
 #include "step/rates.h"
 #include "test_util.h"
@@ -277,6 +278,57 @@ TEST(Periodic, RestartAndThreadsGiveTheSameBits)
             EXPECT_EQ(run("h5diff " + a + f + " " + b + f, &out), 0) << sc << integ << out;
             EXPECT_EQ(run("h5diff " + a + f + " " + c + f, &out), 0) << sc << integ << out;
         }
+}
+
+} // namespace
+
+namespace {
+
+// Morris' laminar viscosity on a lattice with u = a y^2 (periodic in x, free in y): the
+// interior acceleration is nu d^2u/dy^2 = 2 a nu (the pressure is zero at rest density, the
+// artificial viscosity off), to the lattice's kernel-moment error.
+TEST(LaminarViscosity, QuadraticShearGivesNuLaplacian)
+{
+    const double a = 3.0, nu = 2e-3;
+    std::ostringstream s;
+    s << "scene: {name: lam, dimension: 2}\n"
+      << "domain: {lo: [0, 0], hi: [0.4, 0.6], periodic: [x]}\n"
+      << "walls: {box: false}\n"
+      << "fluid: {spacing: 0.02, rest_density: 1000, blocks: [{lo: [0, 0], hi: [0.4, 0.6]}]}\n"
+      << "scheme: {name: wcsph, kernel: wendland_c2, sound_speed: 10, artificial_viscosity: 0, "
+         "laminar_viscosity: "
+      << nu << ", density: continuity, delta: 0}\n"
+      << "kernel: {h_factor: 1.5}\n"
+      << "physics: {gravity: [0, 0]}\n"
+      << "integrator: {name: euler, dt: 1e-4}\nrun: {end_time: 1}\n";
+    Sim sm;
+    ASSERT_EQ(sm.start(s.str()), SPH_OK) << sph_sim_error(sm.sim);
+    sph_sim *sim = sm.sim;
+    double *v = sm.field<double>(sim->f.vel);
+    const double *x = sm.field<double>(sim->f.pos);
+    for (size_t i = 0; i < sim->reg.n; i++) {
+        v[2 * i] = a * x[2 * i + 1] * x[2 * i + 1];
+        v[2 * i + 1] = 0.0;
+    }
+    ASSERT_EQ(rates_compute(sim), SPH_OK);
+    x = sm.field<double>(sim->f.pos);
+    const double *acc = sm.field<double>(sim->f.acc);
+    const double reach = sim->model.support;
+    size_t checked = 0;
+    for (size_t i = 0; i < sim->reg.n; i++) {
+        const double y = x[2 * i + 1];
+        if (y < reach + 0.01 || y > 0.6 - reach - 0.01)
+            continue;
+        EXPECT_NEAR(acc[2 * i], 2.0 * a * nu, 0.02 * 2.0 * a * nu) << "y = " << y;
+        EXPECT_NEAR(acc[2 * i + 1], 0.0, 1e-9);
+        checked++;
+    }
+    EXPECT_GT(checked, 200u);
+    // the pair factor: symmetric in i and j, pulling v_i towards v_j
+    const double f1 = phys_morris_viscosity(0.4, nu, 1000.0, 1010.0, 1e-4, 9e-4, -50.0);
+    const double f2 = phys_morris_viscosity(0.4, nu, 1010.0, 1000.0, 1e-4, 9e-4, -50.0);
+    EXPECT_EQ(f1, f2);
+    EXPECT_LT(f1, 0.0);
 }
 
 } // namespace

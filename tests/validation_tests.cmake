@@ -1,6 +1,6 @@
 # The quick runs of the validation scripts (bench/validation, --quick --check): the
 # Taylor-Green vortex and Poiseuille flow at coarse resolutions against loose physical
-# bounds the scripts' --check names (a decay rate and a centre velocity within a factor 3 of
+# bounds the scripts' --check names (a decay rate and a centre velocity within a factor of
 # the exact ones, convergence in the right direction, a parabolic profile). The targets of
 # the full runs (docs/RESULTS.md) are not asserted here.
 find_program(SPH_VALIDATION_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)

@@ -3,12 +3,10 @@
 
 Runs drivers/scenes/poiseuille_2d.yaml (a channel of height L = 0.1 m, periodic in x,
 Adami wall particles beyond y = 0 and y = L, the fluid at rest and driven by F = 8e-3 m/s^2
-along x, nu = 1e-3 m^2/s, so u_max = F L^2 / (8 nu) = 0.01 m/s and Re = u_max L / nu = 1)
-at spacing L/N for each N of --resolutions. The scene is used as shipped except
-fluid.spacing, integrator.dt (scaled with the spacing from the scene's 6e-4 s at N = 40),
-scheme.artificial_viscosity (alpha = 8 nu / (c_0 h), Monaghan's shear viscosity
-alpha c_0 h / 8 = nu, capped at the key's limit 2 by raising c_0 instead) and
-output.interval.
+along x, Morris' laminar viscosity nu = 1e-3 m^2/s, so u_max = F L^2 / (8 nu) = 0.01 m/s and
+Re = u_max L / nu = 1) at spacing L/N for each N of --resolutions. The scene is used as
+shipped except fluid.spacing, integrator.dt (scaled with the square of the spacing from the
+scene's 1.5e-3 s at N = 40, the viscous limit 0.125 h^2 / nu) and run.end_time.
 
 Series solution (Morris, Fox & Zhu 1997, eq. 21), with y the height above the lower plate:
   u(y, t) = F y (L - y) / (2 nu)
@@ -55,10 +53,9 @@ import numpy as np  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 SCENE = REPO / "drivers" / "scenes" / "poiseuille_2d.yaml"
-L, NU, F, HF = 0.1, 1.0e-3, 8.0e-3, 1.5
+L, NU, F = 0.1, 1.0e-3, 8.0e-3
 UMAX = F * L ** 2 / (8.0 * NU)
-DT40 = 6.0e-4
-C040 = 1.0667
+DT40 = 1.5e-3
 TARGET_CENTRE = 0.01
 REPORT_T = (0.5, 1.0, 2.0)
 
@@ -89,21 +86,13 @@ def profile(path, sp):
 
 def run_one(args, n, out):
     sp = L / n
-    h = HF * sp
-    # c_0 fixed by the scene at N = 40 (alpha = 2 there); at finer spacings alpha would pass
-    # its limit 2, so c_0 grows instead, and dt with h / c_0
-    c0 = max(C040, 8.0 * NU / (2.0 * h))
-    alpha = 8.0 * NU / (c0 * h)
-    dt = DT40 * (40.0 / n) * (C040 / c0)
+    dt = DT40 * (40.0 / n) ** 2
     run = out / ("run_%d" % n)
     if run.exists():
         shutil.rmtree(run)
     cmd = [args.sph, "run", str(SCENE), "--out", str(run), "--quiet",
            "--set", "fluid.spacing=%r" % sp, "--set", "integrator.dt=%r" % dt,
-           "--set", "scheme.sound_speed=%r" % c0,
-           "--set", "scheme.artificial_viscosity=%r" % alpha,
-           "--set", "run.end_time=%r" % args.end_time,
-           "--set", "output.interval=0.25"]
+           "--set", "run.end_time=%r" % args.end_time]
     env = dict(os.environ, OMP_NUM_THREADS=str(args.threads))
     t0 = time.time()
     pr = subprocess.run(cmd, env=env, capture_output=True, text=True)
@@ -124,7 +113,7 @@ def run_one(args, n, out):
     shape = math.sqrt(np.mean((last["u"] - a * par) ** 2)) / a
     if not args.keep:
         shutil.rmtree(run)
-    return dict(n=n, spacing=sp, c0=c0, alpha=alpha, dt=dt, wall=wall, hist=hist, shape=shape,
+    return dict(n=n, spacing=sp, dt=dt, wall=wall, hist=hist, shape=shape,
                 steps=int(round(args.end_time / dt)))
 
 
@@ -161,7 +150,7 @@ def main():
                 rows.append((c, "profile_rms_error_over_umax_t%g" % tr, hs[0]["err"], "", "true"))
         rows += [(c, "profile_rms_error_over_umax_end", last["err"], "", "true"),
                  (c, "shape_error", r["shape"], "", "true"),
-                 (c, "sound_speed", r["c0"], "", "true"), (c, "alpha", r["alpha"], "", "true"),
+                 (c, "dt", r["dt"], "", "true"),
                  (c, "steps", r["steps"], "", "true"), (c, "wall_s", r["wall"], "", "true")]
     with open(out / "poiseuille_summary.csv", "w", newline="") as f:
         w = csv.writer(f)
@@ -204,9 +193,9 @@ def main():
 
     for r in rs:
         last = r["hist"][-1]
-        print("N = %3d: c_0 %.4g, alpha %.3g, %6d steps, %6.1f s; centre velocity at t = %g s "
+        print("N = %3d: dt %.3g s, %6d steps, %6.1f s; centre velocity at t = %g s "
               "%.5g m/s (u_max %.5g, %+.1f %%; series %.5g), profile RMS error %.3g u_max, "
-              "shape error %.3g" % (r["n"], r["c0"], r["alpha"], r["steps"], r["wall"], last["t"],
+              "shape error %.3g" % (r["n"], r["dt"], r["steps"], r["wall"], last["t"],
                                     last["centre"], UMAX, 100 * (last["centre"] / UMAX - 1),
                                     last["centre_exact"], last["err"], r["shape"]))
     if args.check:

@@ -2,12 +2,10 @@
 """2D Taylor-Green vortex: kinetic-energy decay and velocity error against the exact solution.
 
 Runs drivers/scenes/taylor_green_2d.yaml (a unit box periodic in x and y, U = 1 m/s,
-Re = U L / nu = 100, the weakly-compressible scheme) at spacing L/N for each N of
---resolutions. The scene is used as shipped except fluid.spacing, integrator.dt (scaled
-with the spacing from the scene's 5e-4 s at N = 50, so the acoustic CFL number stays
-0.17), scheme.artificial_viscosity (alpha = 8 nu / (c_0 h), so that Monaghan's shear
-viscosity alpha c_0 h / 8 is nu = 0.01 m^2/s at every resolution), run.end_time and
-output.interval (end / 10).
+Re = U L / nu = 100 with Morris' laminar viscosity, the weakly-compressible scheme) at
+spacing L/N for each N of --resolutions. The scene is used as shipped except
+fluid.spacing, integrator.dt (scaled with the spacing from the scene's 5e-4 s at N = 50, so
+the acoustic CFL number stays 0.17), run.end_time and output.interval (end / 10).
 
 Exact solution (Taylor & Green 1937), b = 8 pi^2 nu / L^2:
   u = -U e^(-b t) cos(2 pi x / L) sin(2 pi y / L),  v = U e^(-b t) sin(2 pi x / L) cos(2 pi y / L)
@@ -26,8 +24,9 @@ Writes to --out: taylor_green_summary.csv (case,metric,value,target,pass),
 taylor_green_history.csv (per resolution and log line: t, E/E(0), exact), taylor_green.png,
 run_N/ (the program's outputs, removed unless --keep). Prints the metrics last.
 --quick: N = 20, 30, 40 to t = 0.3 s (well under a minute). --check exits 1 unless the
-loose bounds the test suite asserts hold: every decay rate within a factor 3 of the exact
-one, and the finest run's velocity L2 error below the coarsest's.
+loose bounds the test suite asserts hold: every decay rate between 0.9 and 4 times the
+exact one (the scheme's own dissipation adds to the viscous one: docs/RESULTS.md), and the
+finest run's velocity L2 error below the coarsest's.
 
 usage: taylor_green.py [--sph PATH] [--out DIR] [--quick] [--resolutions 25,50,100]
                        [--end-time T] [--threads 1] [--keep] [--check]
@@ -52,7 +51,7 @@ import numpy as np  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 SCENE = REPO / "drivers" / "scenes" / "taylor_green_2d.yaml"
-L, U, NU, C0, HF = 1.0, 1.0, 0.01, 10.0, 1.5
+L, U, NU = 1.0, 1.0, 0.01
 DT50 = 5.0e-4
 B = 8.0 * math.pi ** 2 * NU / L ** 2
 TARGET_RATE = 0.02
@@ -68,14 +67,11 @@ def exact(x, t):
 
 def run_one(args, n, out):
     sp = L / n
-    h = HF * sp
-    alpha = 8.0 * NU / (C0 * h)
     run = out / ("run_%d" % n)
     if run.exists():
         shutil.rmtree(run)
     cmd = [args.sph, "run", str(SCENE), "--out", str(run), "--quiet",
            "--set", "fluid.spacing=%r" % sp, "--set", "integrator.dt=%r" % (DT50 * 50.0 / n),
-           "--set", "scheme.artificial_viscosity=%r" % alpha,
            "--set", "run.end_time=%r" % args.end_time,
            "--set", "output.interval=%r" % (args.end_time / 10.0)]
     env = dict(os.environ, OMP_NUM_THREADS=str(args.threads))
@@ -101,7 +97,7 @@ def run_one(args, n, out):
     rises = int(np.sum(np.diff(ke) > 1e-12 * ke[0]))
     if not args.keep:
         shutil.rmtree(run)
-    return dict(n=n, spacing=sp, alpha=alpha, particles=len(x), steps=int(en["step"][-1]),
+    return dict(n=n, spacing=sp, particles=len(x), steps=int(en["step"][-1]),
                 wall=wall, rate=rate, l2=l2, amplitude=proj, shape=shape, rises=rises,
                 t=t, ke=ke / ke[0], t_last=tl)
 
@@ -195,8 +191,8 @@ def main():
         bad = []
         for r in rs:
             q = r["rate"] / rate_exact
-            if not (1 / 3.0 <= q <= 3.0):
-                bad.append("N = %d: decay rate %.3g is not within a factor 3 of %.3g"
+            if not (0.9 <= q <= 4.0):
+                bad.append("N = %d: decay rate %.3g is not within 0.9 to 4 times %.3g"
                            % (r["n"], r["rate"], rate_exact))
         if not rs[-1]["l2"] < rs[0]["l2"]:
             bad.append("the finest run's velocity L2 error %.3g is not below the coarsest's %.3g"

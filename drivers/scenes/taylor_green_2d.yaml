@@ -1,9 +1,8 @@
 # 2D Taylor-Green vortex (Taylor & Green 1937; the SPH test of Adami, Hu & Adams 2013):
 # a unit box periodic in x and y, u = -U cos(2 pi x) sin(2 pi y), v = U sin(2 pi x)
-# cos(2 pi y), U = 1 m/s, Re = U L / nu = 100. The weakly-compressible scheme has no
-# laminar viscosity term: the viscosity is Monaghan's, whose shear viscosity in 2D is
-# nu = alpha c_0 h / 8 (docs/METHOD.md), so alpha = 8 nu / (c_0 h) sets Re. The velocity
-# decays as exp(-8 pi^2 nu t / L^2) (the kinetic energy at twice the rate);
+# cos(2 pi y), U = 1 m/s, Re = U L / nu = 100 with Morris' laminar viscosity
+# (scheme.laminar_viscosity) and no artificial one. The velocity decays as
+# exp(-8 pi^2 nu t / L^2) (the kinetic energy at twice the rate);
 # bench/validation/taylor_green.py compares. 50 x 50 = 2500 particles.
 scene:
   name: taylor_green_2d
@@ -26,15 +25,16 @@ scheme:
   name: wcsph
   kernel: wendland_c2
   sound_speed: 10            # 10 U: density variations of 1 %
-  # nu = alpha c_0 h / 8 = 0.01 m^2/s (Re = 100) with h = 0.03 m
-  artificial_viscosity: 0.26667
+  laminar_viscosity: 0.01     # Re = 100
+  artificial_viscosity: 0
   density: continuity
   delta: 0.1
 kernel:
   h_factor: 1.5
 integrator:
   name: euler
-  # Acoustic CFL: c_0 dt / h = 10 * 5e-4 / 0.03 = 0.17.
+  # Acoustic CFL: c_0 dt / h = 10 * 5e-4 / 0.03 = 0.17; the viscous limit 0.125 h^2 / nu
+  # is 0.011 s.
   dt: 5.0e-4
 run:
   end_time: 1.0

@@ -281,6 +281,10 @@ sph_status model_register_fields(sph_sim *sim)
     if (ok && sim->model.internal_energy)
         ok = add_field(sim, &sim->f.e, "internal_energy", "J/kg", FIELD_F64, 1, state) &&
              add_field(sim, &sim->f.de, "internal_energy_rate", "W/kg", FIELD_F64, 1, FIELD_SORT);
+    /* the walls' no-slip velocity for the laminar viscosity (Adami), from the fluid's */
+    if (ok && sim->model.adami && sc->use_viscosity && sc->laminar_nu > 0.0)
+        ok = add_field(sim, &sim->f.vwall, "wall_velocity", "m/s", FIELD_F64, dim,
+                       FIELD_SORT | FIELD_HALO);
     if (ok && sim->model.xsph)
         ok = add_field(sim, &sim->f.xsph, "xsph_sum", "m/s", FIELD_F64, dim, FIELD_SORT);
     if (ok && sim->model.surface) {

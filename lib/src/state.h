@@ -63,6 +63,7 @@ typedef struct particle_fields {
     int wall;      /* 1 = wall particle (boundary particles), else 0 */
     int drho;      /* continuity: d rho / dt */
     int drho_kick; /* continuity, one-stage integrators: its rate along the kick */
+    int vwall;     /* Adami walls under the laminar viscosity: the no-slip wall velocity */
 } particle_fields;
 
 /* What the scene runs, chosen once at init. */

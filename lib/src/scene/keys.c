@@ -288,6 +288,11 @@ const key_def top_keys[] = {
      .doc = "wcsph, continuity: start each block at the density of a column at rest under "
             "gravity (Tait EOS inverted) instead of rho_0",
      AT(scene, hydrostatic_start)},
+    {.path = "scheme.laminar_viscosity", .type = KT_DOUBLE, .def = "0", GE(0), .unit = "m^2/s",
+     .doc = "wcsph: kinematic viscosity nu of Morris, Fox & Zhu's (1997) laminar term, beside "
+            "the artificial viscosity (a shear flow needs it: the artificial one acts on "
+            "approaching pairs only); the step must stay below 0.125 h^2 / nu; 0 = off",
+     AT(scene, laminar_nu)},
 
     {.path = "boundary.particles", .type = KT_ENUM, .def = "none", .names = wallp_names,
      .names_what = "boundary particle method",

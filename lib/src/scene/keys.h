@@ -81,7 +81,7 @@ typedef struct section_def {
 
 enum { LIST_PLANES, LIST_BLOCKS, LIST_EMITTERS, LIST_FORCES, LIST_OBSTACLES, N_LISTS };
 #define MAX_ITEM_KEYS 8
-#define N_TOP 68
+#define N_TOP 69
 #define N_SECTIONS 14
 
 /* Keys grouped by section in the order of sections[], the order of the dump and README. */

@@ -177,12 +177,13 @@ typedef struct scene {
     int slab_axis;        /* 0 = auto (longest), 1 = x, 2 = y, 3 = z */
     long balance_interval; /* steps; 0 = only at the start */
 
-    /* periodic boundaries and the analytic initial velocity (domain.periodic, fluid.initial_*) */
+    /* periodic boundaries and the analytic initial velocity (domain.periodic, fluid.initial_*), and the laminar viscosity their validation needs */
     char periodic_axes[SCENE_MAX_FIELDS][32]; /* domain.periodic: axis names */
     int nperiodic;
     int periodic[3];          /* not a key: 1 on a periodic axis (derived by finalize) */
     int initial_velocity;     /* fluid.initial_velocity: SCENE_INITIAL_* */
     double initial_amplitude; /* fluid.initial_amplitude U, m/s */
+    double laminar_nu;        /* scheme.laminar_viscosity: Morris' viscosity nu, m^2/s */
 
     void *priv; /* parser-private: per-key provenance for scene_dump (owned) */
 } scene;

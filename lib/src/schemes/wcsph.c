@@ -24,6 +24,7 @@ typedef struct wcsph_data {
 typedef struct wcsph_force_ctx {
     const double *x, *v, *m, *rho, *vol, *pr;
     const uint8_t *wall;
+    const double *vwall; /* walls' no-slip velocity (laminar viscosity with Adami walls) */
     double *acc, *drho, *de, *xs, *col, *nrm;
     uint8_t *surf;
     const uint64_t *nmask;
@@ -31,6 +32,8 @@ typedef struct wcsph_force_ctx {
     double fext[3];
     double s2, dhc, hyd, ach, h2, thr, wcg, wih;
     int use_visc, use_xsph, use_e, use_surf, cont, dyn_walls, wend, have_mask;
+    double lam_nu; /* scheme.laminar_viscosity */
+    int use_lam;
 } wcsph_force_ctx;
 
 typedef struct wcsph_wall_ctx {
@@ -40,6 +43,8 @@ typedef struct wcsph_wall_ctx {
     kernel_t kd;
     double fext[3];
     double tait_b, rho0, gamma;
+    const double *v;
+    double *vwall; /* the no-slip wall velocity, NULL without the laminar viscosity */
 } wcsph_wall_ctx;
 
 typedef struct wcsph_kick_ctx {
@@ -77,6 +82,18 @@ static sph_status wcsph_check_scene(const scene *sc, sph_error *err)
     if (!(sc->sound_speed > 0.0)) /* given, or derived from the expected top speed */
         return scene_fail_key(sc, "scheme.sound_speed", err,
                               "cannot be derived (no gravity and no initial velocity): give c_0");
+    if (sc->laminar_nu > 0.0 && sc->use_viscosity) {
+        const double lim = 0.125 * sc->h * sc->h / sc->laminar_nu;
+        if (sc->use_internal_energy)
+            return scene_fail_key(sc, "scheme.laminar_viscosity", err,
+                                  "the internal energy (physics.internal_energy) does not take "
+                                  "the laminar term's heating: use one or the other");
+        if (sc->dt > lim)
+            return scene_fail_key(sc, "integrator.dt", err,
+                                  "the step %g s is above the laminar viscosity's limit "
+                                  "0.125 h^2 / nu = %g s (h = %g m, nu = %g m^2/s)",
+                                  sc->dt, lim, sc->h, sc->laminar_nu);
+    }
     return SPH_OK;
 }
 
@@ -133,7 +150,8 @@ static void wcsph_wall_pressure(sph_sim *sim)
     wcsph_wall_ctx c = {fields_data(r, sim->f.pos), fields_data(r, sim->f.wall),
                         fields_data(r, sim->f.rho), fields_data(r, sim->f.p),
                         sim->model.kd, {0, 0, 0}, tait_b(sim), sim->sc.rest_density,
-                        sim->sc.eos_gamma};
+                        sim->sc.eos_gamma, fields_data(r, sim->f.vel),
+                        sim->f.vwall >= 0 ? fields_data(r, sim->f.vwall) : NULL};
     for (int q = 0; q < 3; q++)
         c.fext[q] = sim->model.fext[q];
     const size_t lo = sim->dc.cell_lo, hi = sim->dc.cell_hi;
@@ -167,7 +185,8 @@ static void wcsph_forces(sph_sim *sim)
     wcsph_force_ctx c = {
         fields_data(r, sim->f.pos),    fields_data(r, sim->f.vel),    fields_data(r, sim->f.mass),
         fields_data(r, sim->f.rho),    fields_data(r, sim->f.vol),    fields_data(r, sim->f.pvol),
-        fields_data(r, sim->f.wall),   fields_data(r, sim->f.acc),    fields_data(r, sim->f.drho),
+        fields_data(r, sim->f.wall),   sim->f.vwall >= 0 ? fields_data(r, sim->f.vwall) : NULL,
+        fields_data(r, sim->f.acc),    fields_data(r, sim->f.drho),
         fields_data(r, sim->f.de),     fields_data(r, sim->f.xsph),   fields_data(r, sim->f.colour),
         fields_data(r, sim->f.normal), fields_data(r, sim->f.surface), fields_data(r, sim->f.nmask),
         .k = k, .kd = md->kd, .kc = md->kc};
@@ -189,6 +208,8 @@ static void wcsph_forces(sph_sim *sim)
     c.cont = cont;
     c.dyn_walls = cont && !md->adami;
     c.have_mask = sim->mask_valid && md->kd.support2 == c.s2;
+    c.lam_nu = sim->sc.laminar_nu;
+    c.use_lam = sim->sc.use_viscosity && sim->sc.laminar_nu > 0.0;
     const size_t lo = sim->dc.cell_lo, hi = sim->dc.cell_hi;
     sim->pass_failed |= sim->sc.dim == 2 ? wcsph_forces_loop_2d(&sim->grid, lo, hi, r->n, &c)
                                          : wcsph_forces_loop_3d(&sim->grid, lo, hi, r->n, &c);
@@ -210,10 +231,13 @@ static void wcsph_continuity_kick(sph_sim *sim)
                                          : wcsph_kick_loop_3d(&sim->grid, lo, hi, r->n, &c);
 }
 
-/* The acoustic limit with c_0, and Monaghan's force criterion with the scene's cfl. */
+/* The acoustic limit with c_0, and Monaghan's force criterion with the scene's cfl (and the
+ * viscous limit 0.125 h^2 / nu of the laminar term). */
 static scheme_cfl wcsph_cfl(const sph_sim *sim)
 {
     scheme_cfl c = {sim->sc.sound_speed, sim->sc.cfl, INFINITY};
+    if (sim->sc.use_viscosity && sim->sc.laminar_nu > 0.0) /* the viscous diffusion limit */
+        c.other_dt = 0.125 * sim->sc.h * sim->sc.h / sim->sc.laminar_nu;
     return c;
 }
 

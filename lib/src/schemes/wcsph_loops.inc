@@ -28,7 +28,8 @@ static void NB(wcsph_forces_cell)(const wcsph_force_ctx *ctx, const nbr_cell *ce
     const double thr = ctx->thr, wcg = ctx->wcg, wih = ctx->wih;
     const int use_visc = ctx->use_visc, use_xsph = ctx->use_xsph, use_e = ctx->use_e;
     const int use_surf = ctx->use_surf, cont = ctx->cont, dyn_walls = ctx->dyn_walls;
-    const int wend = ctx->wend;
+    const int wend = ctx->wend, use_lam = ctx->use_lam;
+    const double lam_nu = ctx->lam_nu, *SPH_RESTRICT vwall = ctx->vwall;
     double fe[DIM], fneg[DIM];
     for (int q = 0; q < DIM; q++) {
         fe[q] = ctx->fext[q];
@@ -91,6 +92,13 @@ static void NB(wcsph_forces_cell)(const wcsph_force_ctx *ctx, const nbr_cell *ce
             const double fa = phys_wc_accel_factor(m[j], pri, pr[j], pij, dwr);
             for (int a = 0; a < DIM; a++)
                 f[a] += fa * dx[a];
+            if (use_lam) {
+                /* an Adami wall's no-slip velocity in place of its own (zero) one */
+                const double *vl = vwall && wall && wall[j] ? vwall + (size_t)j * DIM : vj;
+                const double fl = phys_morris_viscosity(m[j], lam_nu, rhoi, rho[j], r2, h2, dwr);
+                for (int a = 0; a < DIM; a++)
+                    f[a] += fl * (vi[a] - vl[a]);
+            }
             if (use_xsph) {
                 const double fx = phys_xsph_factor(vol[j], kernel_w(&kd, r2));
                 for (int a = 0; a < DIM; a++)
@@ -151,11 +159,15 @@ static void NB(wcsph_wall_cell)(const wcsph_wall_ctx *ctx, const nbr_cell *cell,
     for (int r = 0; r < cell->nr; r++)
         for (uint32_t j = cell->rb[r]; j < cell->re[r]; j++)
             nf += 1u - wall[j];
+    double *SPH_RESTRICT vw = ctx->vwall;
+    const double *SPH_RESTRICT v = ctx->v;
     if (nf == 0) {
         for (uint32_t i = cell->first; i < cell->end; i++)
             if (wall[i]) {
                 p[i] = 0.0;
                 rho[i] = rho0;
+                for (int a = 0; a < DIM && vw; a++)
+                    vw[(size_t)i * DIM + a] = 0.0;
             }
         return;
     }
@@ -163,7 +175,7 @@ static void NB(wcsph_wall_cell)(const wcsph_wall_ctx *ctx, const nbr_cell *cell,
         if (!wall[i])
             continue;
         const size_t n = NB(gather)(x, i, cell, s2, b);
-        double sw = 0.0, sp = 0.0, sr[DIM] = {0};
+        double sw = 0.0, sp = 0.0, sr[DIM] = {0}, sv[DIM] = {0};
         for (size_t q = 0; q < n; q++) {
             const uint32_t j = b->idx[q];
             if (wall[j])
@@ -174,7 +186,13 @@ static void NB(wcsph_wall_cell)(const wcsph_wall_ctx *ctx, const nbr_cell *cell,
             sp += p[j] * w;
             for (int a = 0; a < DIM; a++)
                 sr[a] += rho[j] * dx[a] * w;
+            for (int a = 0; a < DIM && vw; a++)
+                sv[a] += v[(size_t)j * DIM + a] * w;
         }
+        /* Adami's no-slip: the wall velocity 2 v_wall - (the fluid's, extrapolated), with
+         * v_wall = 0 (fixed walls) */
+        for (int a = 0; a < DIM && vw; a++)
+            vw[(size_t)i * DIM + a] = sw > 0.0 ? -sv[a] / sw : 0.0;
         double pw = 0.0;
         if (sw > 0.0) {
             double gs = 0.0;

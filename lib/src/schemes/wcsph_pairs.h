@@ -44,6 +44,16 @@ static inline double phys_monaghan_pi(double alpha_c0_h, double h2, double vdotx
     return -alpha_c0_h * mu / (0.5 * (rhoi + rhoj));
 }
 
+/* Morris, Fox & Zhu (1997) laminar viscosity with mu = rho nu:
+ * a_i += m_j nu (rho_i + rho_j) / (rho_i rho_j) x_ij . grad W / (r^2 + 0.01 h^2) v_ij, where
+ * x_ij . grad W = r^2 dW/dr / r; returns the factor of v_i - v_j (negative: it pulls v_i to
+ * v_j). Symmetric in i and j, so the pair's momentum is conserved. */
+static inline double phys_morris_viscosity(double mj, double nu, double rhoi, double rhoj,
+                                           double r2, double h2, double dwdr_r)
+{
+    return mj * nu * (rhoi + rhoj) / (rhoi * rhoj) * r2 * dwdr_r / (r2 + 0.01 * h2);
+}
+
 /* Momentum: a_i += -m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) grad W; returns the factor of
  * (x_i - x_j). */
 static inline double phys_wc_accel_factor(double mj, double pri, double prj, double pi_ij,

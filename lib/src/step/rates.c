@@ -94,8 +94,10 @@ static sph_status density_stage(sph_sim *sim)
         double t4 = now_seconds();
         sim->timer[SIM_T_DENSITY] += t4 - t3;
         st = agree_passes(sim);
+        /* with the walls' no-slip velocity (the laminar viscosity) too */
+        const int wall_refresh[3] = {sim->f.rho, sim->f.p, sim->f.vwall};
         if (st == SPH_OK)
-            st = decomp_halo_refresh(&sim->dc, refresh, 2);
+            st = decomp_halo_refresh(&sim->dc, wall_refresh, sim->f.vwall >= 0 ? 3 : 2);
         sim->timer[SIM_T_COMM] += now_seconds() - t4;
     }
     return st;
