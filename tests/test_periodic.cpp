@@ -286,7 +286,7 @@ namespace {
 
 // Morris' laminar viscosity on a lattice with u = a y^2 (periodic in x, free in y): the
 // interior acceleration is nu d^2u/dy^2 = 2 a nu (the pressure is zero at rest density, the
-// artificial viscosity off), to the lattice's kernel-moment error.
+// artificial viscosity off), within 0.5 % (Morris' own eta^2 = 0.01 h^2 gives 1.5 % less).
 TEST(LaminarViscosity, QuadraticShearGivesNuLaplacian)
 {
     const double a = 3.0, nu = 2e-3;
@@ -319,7 +319,7 @@ TEST(LaminarViscosity, QuadraticShearGivesNuLaplacian)
         const double y = x[2 * i + 1];
         if (y < reach + 0.01 || y > 0.6 - reach - 0.01)
             continue;
-        EXPECT_NEAR(acc[2 * i], 2.0 * a * nu, 0.02 * 2.0 * a * nu) << "y = " << y;
+        EXPECT_NEAR(acc[2 * i], 2.0 * a * nu, 0.005 * 2.0 * a * nu) << "y = " << y;
         EXPECT_NEAR(acc[2 * i + 1], 0.0, 1e-9);
         checked++;
     }

@@ -45,13 +45,14 @@ static inline double phys_monaghan_pi(double alpha_c0_h, double h2, double vdotx
 }
 
 /* Morris, Fox & Zhu (1997) laminar viscosity with mu = rho nu:
- * a_i += m_j nu (rho_i + rho_j) / (rho_i rho_j) x_ij . grad W / (r^2 + 0.01 h^2) v_ij, where
+ * a_i += m_j nu (rho_i + rho_j) / (rho_i rho_j) x_ij . grad W / (r^2 + eta^2) v_ij, where
  * x_ij . grad W = r^2 dW/dr / r; returns the factor of v_i - v_j (negative: it pulls v_i to
- * v_j). Symmetric in i and j, so the pair's momentum is conserved. */
+ * v_j). Symmetric in i and j, so the pair's momentum is conserved. eta^2 = 0.001 h^2, not
+ * Morris' 0.01 h^2, which lowers the lattice's Laplacian by 1.5 % (docs/METHOD.md). */
 static inline double phys_morris_viscosity(double mj, double nu, double rhoi, double rhoj,
                                            double r2, double h2, double dwdr_r)
 {
-    return mj * nu * (rhoi + rhoj) / (rhoi * rhoj) * r2 * dwdr_r / (r2 + 0.01 * h2);
+    return mj * nu * (rhoi + rhoj) / (rhoi * rhoj) * r2 * dwdr_r / (r2 + 0.001 * h2);
 }
 
 /* Momentum: a_i += -m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) grad W; returns the factor of
