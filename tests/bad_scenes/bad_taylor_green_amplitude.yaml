@@ -8,4 +8,5 @@ fluid:
   spacing: 0.1
   initial_velocity: taylor_green
   blocks: [{lo: [0, 0], hi: [1, 1]}]
+physics: {gravity: [0, 0]}
 run: {end_time: 1}

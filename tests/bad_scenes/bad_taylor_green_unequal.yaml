@@ -9,4 +9,5 @@ fluid:
   initial_velocity: taylor_green
   initial_amplitude: 1
   blocks: [{lo: [0, 0], hi: [1, 0.5]}]
+physics: {gravity: [0, 0]}
 run: {end_time: 1}

@@ -338,6 +338,13 @@ static sph_status check_periodic(scene *s, const scene_priv *pv, sph_error *err)
                                   "the open top lies on periodic axis %c (domain.periodic), "
                                   "which has no faces to leave open",
                                   axis_name[a]);
+        /* heights along a periodic axis jump by the period at the wrap */
+        if (s->gravity[a] != 0.0)
+            return scene_fail_key(s, "physics.gravity", err,
+                                  "has a component along periodic axis %c (domain.periodic), "
+                                  "where the potential energy has no height to refer to: "
+                                  "drive a periodic flow with physics.forces",
+                                  axis_name[a]);
         for (int p = 0; p < s->nplanes; p++)
             if (fabs(s->planes[p].normal[a]) > 1e-12) {
                 snprintf(path, sizeof path, "walls.planes.%d.normal", p);
