@@ -1,8 +1,9 @@
 # The quick runs of the validation scripts (bench/validation, --quick --check): the
-# Taylor-Green vortex and Poiseuille flow at coarse resolutions against loose physical
-# bounds the scripts' --check names (a decay rate and a centre velocity within a factor of
-# the exact ones, convergence in the right direction, a parabolic profile). The targets of
-# the full runs (docs/RESULTS.md) are not asserted here.
+# Taylor-Green vortex and Poiseuille flow at coarse resolutions against the loose physical
+# bounds the scripts' --check names (Taylor-Green: the early decay rate within 10 %, the
+# decay rate over the run within 0.9 to 4 times the exact one, the error falling with the
+# spacing; Poiseuille: the centre velocity within 5 % of the series, growing monotonically,
+# a parabolic profile). The targets of the full runs (docs/RESULTS.md) are not asserted here.
 find_program(SPH_VALIDATION_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT SPH_VALIDATION_PYTHON3)
   find_program(SPH_VALIDATION_PYTHON3 python3)

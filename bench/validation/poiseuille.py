@@ -19,7 +19,7 @@ Definitions:
   centre       the profile at the row(s) nearest y = L/2 against the series there; at the last
                snapshot (t = end) against the steady u_max: target within 1 %
   profile error RMS over the rows of (simulated - series), divided by u_max, at every
-               snapshot; reported at t = 0.5, 1, 2 s and at the end
+               snapshot; reported at the snapshots nearest t = 0.5, 1, 2 s and at the end
   shape error  the last profile's RMS difference from a x 4 y (L - y) / L^2 with a fitted
                (divided by a): how parabolic it is apart from its magnitude
 
@@ -28,7 +28,7 @@ poiseuille_profiles.csv (per resolution, time and row: y, u, series), poiseuille
 run_N/ (removed unless --keep). Prints the metrics last.
 --quick: N = 20 to t = 6 s (well under a minute). --check exits 1 unless the loose bounds
 the test suite asserts hold: the centre velocity grows monotonically over the snapshots to
-within a factor 3 of u_max, and the shape error is below 10 %.
+within 5 % of the series at the end, and the shape error is below 5 %.
 
 usage: poiseuille.py [--sph PATH] [--out DIR] [--quick] [--resolutions 20,40,80]
                      [--end-time T] [--threads 1] [--keep] [--check]
@@ -145,7 +145,7 @@ def main():
                  (c, "centre_velocity_vs_series_at_end", last["centre"] / last["centre_exact"] - 1,
                   TARGET_CENTRE, abs(last["centre"] / last["centre_exact"] - 1) <= TARGET_CENTRE)]
         for tr in REPORT_T:
-            hs = [hh for hh in r["hist"] if abs(hh["t"] - tr) < 1e-6]
+            hs = [hh for hh in r["hist"] if abs(hh["t"] - tr) < 0.01]
             if hs:
                 rows.append((c, "profile_rms_error_over_umax_t%g" % tr, hs[0]["err"], "", "true"))
         rows += [(c, "profile_rms_error_over_umax_end", last["err"], "", "true"),
@@ -171,7 +171,7 @@ def main():
     r = rs[-1]
     yy = np.linspace(0, L, 200)
     for hh in r["hist"]:
-        if any(abs(hh["t"] - tr) < 1e-6 for tr in REPORT_T) or hh is r["hist"][-1]:
+        if any(abs(hh["t"] - tr) < 0.01 for tr in REPORT_T) or hh is r["hist"][-1]:
             line, = ax[0].plot(series(yy, hh["t"]), yy, "-", lw=1)
             ax[0].plot(hh["u"], hh["y"], "o", ms=3, color=line.get_color(),
                        label="t = %g s" % hh["t"])
@@ -204,10 +204,11 @@ def main():
             cs = [hh["centre"] for hh in r["hist"]]
             if any(b < a for a, b in zip(cs, cs[1:])):
                 bad.append("N = %d: the centre velocity does not grow monotonically" % r["n"])
-            if not (UMAX / 3.0 <= cs[-1] <= 3.0 * UMAX):
-                bad.append("N = %d: centre velocity %.3g is not within a factor 3 of %.3g"
-                           % (r["n"], cs[-1], UMAX))
-            if not r["shape"] < 0.10:
+            ce = r["hist"][-1]["centre_exact"]
+            if not abs(cs[-1] / ce - 1.0) <= 0.05:
+                bad.append("N = %d: centre velocity %.4g is not within 5 %% of the series' %.4g"
+                           % (r["n"], cs[-1], ce))
+            if not r["shape"] < 0.05:
                 bad.append("N = %d: shape error %.3g" % (r["n"], r["shape"]))
         if bad:
             sys.exit("\n".join(bad))

@@ -15,6 +15,7 @@ Definitions:
   decay rate        -slope of the least-squares line of ln E against t over the energy log,
                     t >= end / 10 (the start-up of the weakly-compressible run left out);
                     target: within 2 % of 2 b = 16 pi^2 nu / L^2
+  early decay rate  the same over 0 < t <= 0.1 s, before the lattice disorders
   velocity L2 error sqrt(mean |v - v_exact|^2) / (U e^(-b t)) over the particles at the
                     last snapshot
   mode amplitude    the last snapshot's velocity projected on the exact mode, / U e^(-b t)
@@ -24,9 +25,10 @@ Writes to --out: taylor_green_summary.csv (case,metric,value,target,pass),
 taylor_green_history.csv (per resolution and log line: t, E/E(0), exact), taylor_green.png,
 run_N/ (the program's outputs, removed unless --keep). Prints the metrics last.
 --quick: N = 20, 30, 40 to t = 0.3 s (well under a minute). --check exits 1 unless the
-loose bounds the test suite asserts hold: every decay rate between 0.9 and 4 times the
-exact one (the scheme's own dissipation adds to the viscous one: docs/RESULTS.md), and the
-finest run's velocity L2 error below the coarsest's.
+loose bounds the test suite asserts hold: every early decay rate within 10 % of the exact
+one, every decay rate over the run between 0.9 and 4 times it (the scheme's own dissipation
+adds to the viscous one once the lattice disorders: docs/RESULTS.md), and the finest run's
+velocity L2 error below the coarsest's.
 
 usage: taylor_green.py [--sph PATH] [--out DIR] [--quick] [--resolutions 25,50,100]
                        [--end-time T] [--threads 1] [--keep] [--check]
@@ -55,6 +57,7 @@ L, U, NU = 1.0, 1.0, 0.01
 DT50 = 5.0e-4
 B = 8.0 * math.pi ** 2 * NU / L ** 2
 TARGET_RATE = 0.02
+EARLY = 0.1  # s: the early decay rate's window, before the lattice disorders
 TARGET_ORDER = 1.0
 
 
@@ -84,6 +87,8 @@ def run_one(args, n, out):
     t, ke = en["time"], en["kinetic"]
     fit = t >= args.end_time / 10.0
     rate = -np.polyfit(t[fit], np.log(ke[fit]), 1)[0]
+    early = (t > 0.0) & (t <= EARLY)
+    rate_early = -np.polyfit(t[early], np.log(ke[early]), 1)[0]
     snaps = sorted(glob.glob(str(run / "taylor_green_2d_[0-9]*.h5")))
     with h5py.File(snaps[-1], "r") as f:
         tl = float(f.attrs["time"])
@@ -98,7 +103,7 @@ def run_one(args, n, out):
     if not args.keep:
         shutil.rmtree(run)
     return dict(n=n, spacing=sp, particles=len(x), steps=int(en["step"][-1]),
-                wall=wall, rate=rate, l2=l2, amplitude=proj, shape=shape, rises=rises,
+                wall=wall, rate=rate, rate_early=rate_early, l2=l2, amplitude=proj, shape=shape, rises=rises,
                 t=t, ke=ke / ke[0], t_last=tl)
 
 
@@ -127,6 +132,8 @@ def main():
         rel = r["rate"] / rate_exact - 1.0
         rows += [(c, "ke_decay_rate_1_per_s", r["rate"], rate_exact, abs(rel) <= TARGET_RATE),
                  (c, "ke_decay_rate_rel_error", rel, TARGET_RATE, abs(rel) <= TARGET_RATE),
+                 (c, "ke_decay_rate_early_1_per_s", r["rate_early"], rate_exact,
+                  abs(r["rate_early"] / rate_exact - 1.0) <= TARGET_RATE),
                  (c, "velocity_l2_error", r["l2"], "", ""),
                  (c, "mode_amplitude_over_exact", r["amplitude"], 1.0, ""),
                  (c, "mode_shape_error", r["shape"], "", ""),
@@ -183,9 +190,11 @@ def main():
 
     for r in rs:
         print("N = %3d: %5d particles, %5d steps, %6.1f s; KE decay rate %.4g /s (exact %.4g, "
-              "%+.1f %%), velocity L2 error %.4g, mode amplitude %.3g of exact, shape error %.3g"
+              "%+.1f %%; %.4g over t <= %g s), velocity L2 error %.4g, mode amplitude %.3g of "
+              "exact, shape error %.3g"
               % (r["n"], r["particles"], r["steps"], r["wall"], r["rate"], rate_exact,
-                 100 * (r["rate"] / rate_exact - 1), r["l2"], r["amplitude"], r["shape"]))
+                 100 * (r["rate"] / rate_exact - 1), r["rate_early"], EARLY, r["l2"],
+                 r["amplitude"], r["shape"]))
     print("observed order of the velocity L2 error: %.3f" % order)
     if args.check:
         bad = []
@@ -194,6 +203,9 @@ def main():
             if not (0.9 <= q <= 4.0):
                 bad.append("N = %d: decay rate %.3g is not within 0.9 to 4 times %.3g"
                            % (r["n"], r["rate"], rate_exact))
+            if not abs(r["rate_early"] / rate_exact - 1.0) <= 0.10:
+                bad.append("N = %d: early decay rate %.3g is not within 10 %% of %.3g"
+                           % (r["n"], r["rate_early"], rate_exact))
         if not rs[-1]["l2"] < rs[0]["l2"]:
             bad.append("the finest run's velocity L2 error %.3g is not below the coarsest's %.3g"
                        % (rs[-1]["l2"], rs[0]["l2"]))
