@@ -65,6 +65,7 @@ typedef struct particle_fields {
     int drho_kick; /* continuity, one-stage integrators: its rate along the kick */
     int solid;     /* wall particles: 0 = the container's walls, k = boundary.obstacles k-1,
                       nobstacles + 1 + s = boundary.solids s */
+    int vwall;     /* Adami walls under the laminar viscosity: the no-slip wall velocity */
 } particle_fields;
 
 /* What the scene runs, chosen once at init. */
@@ -84,8 +85,9 @@ typedef struct sim_model {
     double fext[3];          /* gravity + scheduled forces active this step */
     double fsched[3];        /* scheduled forces only */
     double mass0;            /* particle mass at fluid.spacing */
-    /* face_open[axis][upper]: 0 = a walled face, 1 = the open top, 2 = an outlet (no box
-     * wall acts there and no wall particles lie beyond it; an outlet removes what crosses). */
+    /* face_open[axis][upper]: 0 = a walled face, 1 = the open top, 2 = an outlet, 3 = a
+     * periodic axis (no box wall acts there and no wall particles lie beyond it; an outlet
+     * removes what crosses, a periodic axis wraps it). */
     int face_open[3][2];
 } sim_model;
 

@@ -21,7 +21,7 @@ SRC = os.path.join(ROOT, "lib", "src")
 # Lower numbers are lower layers. A file may include its own layer and lower ones.
 LAYERS = [
     (0, "base/"),
-    (1, "particles/fields"), (1, "particles/cells"), (1, "particles/decomp"),
+    (1, "particles/fields"), (1, "particles/cells"), (1, "particles/decomp"), (1, "particles/periodic"),
     (1, "physics/kernels"),
     (1, "geometry/"),           # shapes and meshes: pure functions, no state
     (2, "scene/"),
@@ -33,7 +33,7 @@ LAYERS = [
     (6, "step/"),
     (7, "integrators/"),
     (2, "io/probe_log"),
-    (8, "particles/build"), (8, "io/checkpoint"), (8, "measure/"),
+    (8, "particles/build"), (8, "particles/initial"), (8, "io/checkpoint"), (8, "measure/"),
     (9, "model"),
     (10, "sim"),
 ]

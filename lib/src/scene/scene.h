@@ -48,6 +48,8 @@ typedef enum scene_wall_particles {
     WALLP_COUNT
 } scene_wall_particles;
 
+enum { SCENE_INITIAL_NONE = 0, SCENE_INITIAL_TAYLOR_GREEN = 1 }; /* fluid.initial_velocity */
+
 #define SCENE_MAX_ITEMS 32
 #define SCENE_MAX_FIELDS 16
 
@@ -271,6 +273,13 @@ typedef struct scene {
     double probes_interval; /* probes.interval, s; 0 = every step */
     int nprobes;            /* probes.list */
     scene_probe probes[SCENE_MAX_PROBES];
+    /* periodic boundaries and the analytic initial velocity (domain.periodic, fluid.initial_*), and the laminar viscosity their validation needs */
+    char periodic_axes[SCENE_MAX_FIELDS][32]; /* domain.periodic: axis names */
+    int nperiodic;
+    int periodic[3];          /* not a key: 1 on a periodic axis (derived by finalize) */
+    int initial_velocity;     /* fluid.initial_velocity: SCENE_INITIAL_* */
+    double initial_amplitude; /* fluid.initial_amplitude U, m/s */
+    double laminar_nu;        /* scheme.laminar_viscosity: Morris' viscosity nu, m^2/s */
 
     void *priv; /* parser-private: per-key provenance for scene_dump (owned) */
 } scene;

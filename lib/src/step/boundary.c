@@ -15,7 +15,8 @@ static int boundary_particle(const sph_sim *sim, double *x, double *v, double *v
     int hit = 0;
     if (sc->box_walls) {
         for (int k = 0; k < dim; k++) {
-            /* No wall on the open top nor on an outlet. */
+            /* No wall on the open top, an outlet or a periodic axis (the rate evaluation
+             * wraps there). */
             const int open_lo = sim->model.face_open[k][0], open_hi = sim->model.face_open[k][1];
             double n[3] = {0, 0, 0};
             if (!open_lo && x[k] < sc->domain.lo[k]) {
