@@ -347,6 +347,10 @@ static sph_status check_open(const scene *s, const scene_priv *pv, sph_error *er
                                axis_name[a], x);
             }
         }
+        if (s->periodic[axis])
+            return fail_at(s, plo, path, err, "the flow axis %c is periodic (domain.periodic): "
+                           "an inlet needs a wall or an outlet downstream, not a wrap",
+                           axis_name[axis]);
         snprintf(path, sizeof path, "boundary.inlets.%d.velocity", k);
         for (int a = 0; a < s->dim; a++)
             if ((a == axis) != (in->velocity[a] != 0.0))
