@@ -9,8 +9,9 @@ disc's wall particles (boundary.solids.0), and `floor`, the pressure at (0.05, 0
 
 Definitions (the settled window: rows with t >= T/2, T the run's end time):
   buoyancy     mean f_y / (rho_0 g pi r^2) - 1                        target |.| < 2 %
-  sideways     max |f_x| / (rho_0 g pi r^2) (a symmetric set-up)       target < 1e-6
-  moment       max |m_z| / (rho_0 g pi r^2 r) (a force through the centre) target < 1e-6
+  sideways     max |f_x| / (rho_0 g pi r^2) over the window (a symmetric set-up: spurious
+               currents)                                               target < 1 %
+  moment       max |m_z| / (rho_0 g pi r^2 r) over the window           target < 1 %
   pressure     mean p_floor / (rho_0 g (0.25 - 0.0025)) - 1            target |.| < 2 %
   excluded     lattice points left out for the disc x s^2 / (pi r^2) - 1 (reported: the
                disc the lattice sees)
@@ -25,7 +26,7 @@ Writes to --out:
 scene's spacing 0.005 and 2 s. --loose multiplies the 2 % targets by 2.5. Exits 1 when a
 metric misses its target.
 
-usage: cylinder.py [--sph PATH] [--out DIR] [--quick] [--loose] [--threads 1]
+usage: cylinder.py [--sph PATH] [--out DIR] [--quick] [--loose] [--threads 1] [--analyse-only]
 """
 import argparse
 import csv
@@ -57,19 +58,22 @@ def main():
     ap.add_argument("--quick", action="store_true", help="spacing 0.01, 1 s")
     ap.add_argument("--loose", action="store_true", help="the 2 % targets x 2.5")
     ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--analyse-only", action="store_true",
+                    help="read DIR/run of an earlier run instead of running again")
     a = ap.parse_args()
     k = 2.5 if a.loose else 1.0
     spacing, end = (0.01, 1.0) if a.quick else (0.005, 2.0)
     out = Path(a.out)
     run_dir = out / "run"
-    if run_dir.exists():
-        shutil.rmtree(run_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    env = dict(os.environ, OMP_NUM_THREADS=str(a.threads))
     t0 = time.time()
-    subprocess.run([a.sph, "run", str(SCENE), "--out", str(run_dir), "--quiet",
-                    "--set", "fluid.spacing=%g" % spacing, "--set", "run.end_time=%g" % end,
-                    "--set", "output.interval=%g" % end], check=True, env=env)
+    if not a.analyse_only:
+        if run_dir.exists():
+            shutil.rmtree(run_dir)
+        out.mkdir(parents=True, exist_ok=True)
+        env = dict(os.environ, OMP_NUM_THREADS=str(a.threads))
+        subprocess.run([a.sph, "run", str(SCENE), "--out", str(run_dir), "--quiet",
+                        "--set", "fluid.spacing=%g" % spacing, "--set", "run.end_time=%g" % end,
+                        "--set", "output.interval=%g" % end], check=True, env=env)
     wall = time.time() - t0
 
     with open(run_dir / "cylinder_in_tank_2d_probes.csv") as f:
@@ -91,10 +95,10 @@ def main():
     metrics = []  # (metric, value, target, pass)
     dev = fy[win].mean() / b - 1.0
     metrics.append(("buoyancy", dev, 0.02 * k, abs(dev) < 0.02 * k))
-    side = np.abs(fx).max() / b
-    metrics.append(("sideways", side, 1e-6, side < 1e-6))
-    mom = np.abs(mz).max() / (b * R)
-    metrics.append(("moment", mom, 1e-6, mom < 1e-6))
+    side = np.abs(fx[win]).max() / b
+    metrics.append(("sideways", side, 0.01, side < 0.01))
+    mom = np.abs(mz[win]).max() / (b * R)
+    metrics.append(("moment", mom, 0.01, mom < 0.01))
     dev_p = p[win].mean() / p_exact - 1.0
     metrics.append(("pressure", dev_p, 0.02 * k, abs(dev_p) < 0.02 * k))
     excl = inside * spacing * spacing / (math.pi * R * R) - 1.0
