@@ -276,7 +276,7 @@ TEST_F(DiskFull, EnergyLogIsCutBackToItsLastWholeLine)
     io_energy_close(&log);
     EXPECT_EQ(st, SPH_ERR_RUNTIME);
     EXPECT_TRUE(contains(err.msg, "No space left on device")) << err.msg;
-    EXPECT_TRUE(contains(err.msg, "the log ends at its last whole line")) << err.msg;
+    EXPECT_TRUE(contains(err.msg, "the file ends at its last whole line")) << err.msg;
     EXPECT_TRUE(ends_with_whole_line(dir + "/full_energy.csv"));
 }
 

@@ -6,9 +6,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/types.h>
-#include <unistd.h>
 
-#include "base/strbuf.h"
 #include "io/files.h"
 
 static const char energy_header_plain[] =
@@ -19,44 +17,13 @@ static const char energy_header_flows[] =
     "alpha_clamped_fraction,carry_left,forced_work,particles,ranks,imbalance,wall_seconds,"
     "inflow_mass,outflow_mass,inflow_energy,outflow_energy\n";
 
-/* Keep the header and the lines of steps < first_step; everything else goes. */
-static sph_status energy_truncate(const char *path, long first_step, const char *energy_header,
-                                  sph_error *err)
+/* A restart keeps the lines of steps < first_step (the header is written again). */
+static int before_step(const char *line, void *ctx)
 {
-    FILE *in = fopen(path, "r");
-    if (!in) {
-        if (errno == ENOENT)
-            return SPH_OK; /* nothing to keep: opened fresh by the caller */
-        return err_set(err, SPH_ERR_RUNTIME, "cannot read %s: %s", path, strerror(errno));
-    }
-    strbuf b = STRBUF_INIT;
-    sb_printf(&b, "%s", energy_header);
-    char *line = NULL;
-    size_t cap = 0;
-    ssize_t len;
-    while ((len = getline(&line, &cap, in)) > 0) {
-        char *end;
-        errno = 0;
-        long step = strtol(line, &end, 10);
-        if (end == line || *end != ',' || errno != 0 || step >= first_step)
-            continue; /* header, torn last line of a killed run, or a step to redo */
-        if (line[len - 1] != '\n')
-            continue;
-        sb_printf(&b, "%s", line);
-    }
-    int rerr = ferror(in);
-    free(line);
-    fclose(in);
-    if (rerr) {
-        sb_free(&b);
-        return err_set(err, SPH_ERR_RUNTIME, "cannot read %s", path);
-    }
-    char *text = sb_take(&b);
-    if (!text)
-        return err_set(err, SPH_ERR_RUNTIME, "out of memory rewriting %s", path);
-    sph_status st = io_write_text_atomic(path, text, err);
-    free(text);
-    return st;
+    char *end;
+    errno = 0;
+    long step = strtol(line, &end, 10);
+    return end != line && *end == ',' && errno == 0 && step < *(const long *)ctx;
 }
 
 sph_status io_energy_open(io_energy_log *log, const char *dir, const char *name, int append,
@@ -72,7 +39,7 @@ sph_status io_energy_open(io_energy_log *log, const char *dir, const char *name,
                        name);
     int fresh = 1;
     if (append) {
-        sph_status st = energy_truncate(log->path, first_step, energy_header, err);
+        sph_status st = io_keep_rows(log->path, energy_header, before_step, &first_step, err);
         if (st != SPH_OK)
             return st;
         struct stat sb;
@@ -110,23 +77,7 @@ sph_status io_energy_write(io_energy_log *log, const io_energy_row *w, sph_error
                       w->inflow_mass, w->outflow_mass, w->inflow_energy, w->outflow_energy) - 1;
     if (k < 0 || (size_t)k >= sizeof line)
         return err_set(err, SPH_ERR_RUNTIME, "cannot format a line of %s", log->path);
-    const int fd = fileno(log->fp);
-    const off_t whole = lseek(fd, 0, SEEK_END); /* the end of the last whole line */
-    size_t done = 0;
-    while (done < (size_t)k) {
-        ssize_t r = write(fd, line + done, (size_t)k - done);
-        if (r < 0 && errno == EINTR)
-            continue;
-        if (r <= 0) {
-            int e = r < 0 ? errno : ENOSPC;
-            int cut = whole >= 0 && ftruncate(fd, whole) == 0;
-            return err_set(err, SPH_ERR_RUNTIME, "cannot write %s: %s (%s)", log->path,
-                           strerror(e), cut ? "the log ends at its last whole line"
-                                            : "the last line may be torn");
-        }
-        done += (size_t)r;
-    }
-    return SPH_OK;
+    return io_append_whole(log->fp, log->path, line, (size_t)k, err);
 }
 
 void io_energy_close(io_energy_log *log)

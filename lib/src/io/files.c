@@ -9,6 +9,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "base/strbuf.h"
+
 int io_join_path(char *out, size_t cap, const char *dir, const char *file)
 {
     int k = (dir && dir[0]) ? snprintf(out, cap, "%s/%s", dir, file) : snprintf(out, cap, "%s", file);
@@ -149,4 +151,58 @@ sph_status io_make_dirs(const char *dir, sph_error *err)
             return SPH_OK;
         *p = c;
     }
+}
+
+sph_status io_append_whole(FILE *fp, const char *path, const char *text, size_t len,
+                           sph_error *err)
+{
+    const int fd = fileno(fp);
+    const off_t whole = lseek(fd, 0, SEEK_END); /* the end of the last whole line */
+    size_t done = 0;
+    while (done < len) {
+        ssize_t r = write(fd, text + done, len - done);
+        if (r < 0 && errno == EINTR)
+            continue;
+        if (r <= 0) {
+            int e = r < 0 ? errno : ENOSPC;
+            int cut = whole >= 0 && ftruncate(fd, whole) == 0;
+            return err_set(err, SPH_ERR_RUNTIME, "cannot write %s: %s (%s)", path, strerror(e),
+                           cut ? "the file ends at its last whole line"
+                               : "the last line may be torn");
+        }
+        done += (size_t)r;
+    }
+    return SPH_OK;
+}
+
+sph_status io_keep_rows(const char *path, const char *header,
+                        int (*keep)(const char *line, void *ctx), void *ctx, sph_error *err)
+{
+    FILE *in = fopen(path, "r");
+    if (!in) {
+        if (errno == ENOENT)
+            return SPH_OK; /* nothing to keep: opened fresh by the caller */
+        return err_set(err, SPH_ERR_RUNTIME, "cannot read %s: %s", path, strerror(errno));
+    }
+    strbuf b = STRBUF_INIT;
+    sb_printf(&b, "%s", header);
+    char *line = NULL;
+    size_t cap = 0;
+    ssize_t len;
+    while ((len = getline(&line, &cap, in)) > 0)
+        if (line[len - 1] == '\n' && keep(line, ctx)) /* not the torn last line of a kill */
+            sb_printf(&b, "%s", line);
+    int rerr = ferror(in);
+    free(line);
+    fclose(in);
+    if (rerr) {
+        sb_free(&b);
+        return err_set(err, SPH_ERR_RUNTIME, "cannot read %s", path);
+    }
+    char *text = sb_take(&b);
+    if (!text)
+        return err_set(err, SPH_ERR_RUNTIME, "out of memory rewriting %s", path);
+    sph_status st = io_write_text_atomic(path, text, err);
+    free(text);
+    return st;
 }

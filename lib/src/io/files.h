@@ -12,6 +12,7 @@
 #define SPH_IO_FILES_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "base/common.h"
 
@@ -45,6 +46,18 @@ sph_status io_write_parts_atomic(const char *path, const void *head, size_t head
                                  const void *data, size_t len, sph_error *err);
 /* Write a text file atomically (temp + rename): used for <name>_used.yaml. */
 sph_status io_write_text_atomic(const char *path, const char *text, sph_error *err);
+
+/* Append text[0..len) to the unbuffered stream fp (the file `path`, for messages) whole: on
+ * a failed write(2) (a full disk) the file is cut back to where it ended, so a log never
+ * holds a torn line, and the error says so ("... (the file ends at its last whole line)"). */
+sph_status io_append_whole(FILE *fp, const char *path, const char *text, size_t len,
+                           sph_error *err);
+
+/* Rewrite the CSV file path atomically as `header` followed by its whole lines (ending in a
+ * newline) that keep(line, ctx) accepts: a restart drops the rows it will write again and
+ * the torn last line of a killed run. A missing file is left missing (SPH_OK). */
+sph_status io_keep_rows(const char *path, const char *header,
+                        int (*keep)(const char *line, void *ctx), void *ctx, sph_error *err);
 
 /* Create dir and its missing parents (mode 0755); existing ones are fine. NULL or "" is the
  * current directory: nothing to do. The path is cut to 1023 bytes. */

@@ -11,63 +11,12 @@
 #include "base/strbuf.h"
 #include "io/files.h"
 
-/* The header, then the whole rows of the old file with time <= keep_time. */
-static sph_status probe_truncate(const char *path, const char *header, double keep_time,
-                                 sph_error *err)
+/* A restart keeps the rows with time <= keep_time (the header is written again). */
+static int up_to_time(const char *line, void *ctx)
 {
-    FILE *in = fopen(path, "r");
-    if (!in) {
-        if (errno == ENOENT)
-            return SPH_OK;
-        return err_set(err, SPH_ERR_RUNTIME, "cannot read %s: %s", path, strerror(errno));
-    }
-    strbuf b = STRBUF_INIT;
-    sb_printf(&b, "%s", header);
-    char *line = NULL;
-    size_t cap = 0;
-    ssize_t len;
-    while ((len = getline(&line, &cap, in)) > 0) {
-        char *end;
-        double t = strtod(line, &end);
-        if (end == line || *end != ',' || !(t <= keep_time) || line[len - 1] != '\n')
-            continue; /* header, a row to redo, or the torn last line of a killed run */
-        sb_printf(&b, "%s", line);
-    }
-    int rerr = ferror(in);
-    free(line);
-    fclose(in);
-    if (rerr) {
-        sb_free(&b);
-        return err_set(err, SPH_ERR_RUNTIME, "cannot read %s", path);
-    }
-    char *text = sb_take(&b);
-    if (!text)
-        return err_set(err, SPH_ERR_RUNTIME, "out of memory rewriting %s", path);
-    sph_status st = io_write_text_atomic(path, text, err);
-    free(text);
-    return st;
-}
-
-/* Writes text[0..k) at the end of the file in whole, or cuts the file back to where it was. */
-static sph_status write_whole(io_probe_log *log, const char *text, size_t k, sph_error *err)
-{
-    const int fd = fileno(log->fp);
-    const off_t whole = lseek(fd, 0, SEEK_END);
-    size_t done = 0;
-    while (done < k) {
-        ssize_t r = write(fd, text + done, k - done);
-        if (r < 0 && errno == EINTR)
-            continue;
-        if (r <= 0) {
-            int e = r < 0 ? errno : ENOSPC;
-            int cut = whole >= 0 && ftruncate(fd, whole) == 0;
-            return err_set(err, SPH_ERR_RUNTIME, "cannot write %s: %s (%s)", log->path,
-                           strerror(e), cut ? "the file ends at its last whole line"
-                                            : "the last line may be torn");
-        }
-        done += (size_t)r;
-    }
-    return SPH_OK;
+    char *end;
+    double t = strtod(line, &end);
+    return end != line && *end == ',' && t <= *(const double *)ctx;
 }
 
 sph_status io_probe_open(io_probe_log *log, const char *dir, const char *name,
@@ -81,7 +30,7 @@ sph_status io_probe_open(io_probe_log *log, const char *dir, const char *name,
                        name);
     int fresh = 1;
     if (append) {
-        sph_status st = probe_truncate(log->path, header, keep_time, err);
+        sph_status st = io_keep_rows(log->path, header, up_to_time, &keep_time, err);
         if (st != SPH_OK)
             return st;
         struct stat sb;
@@ -91,7 +40,8 @@ sph_status io_probe_open(io_probe_log *log, const char *dir, const char *name,
     if (!log->fp)
         return err_set(err, SPH_ERR_RUNTIME, "cannot open %s: %s", log->path, strerror(errno));
     setvbuf(log->fp, NULL, _IONBF, 0);
-    sph_status st = fresh ? write_whole(log, header, strlen(header), err) : SPH_OK;
+    sph_status st = fresh ? io_append_whole(log->fp, log->path, header, strlen(header), err)
+                          : SPH_OK;
     if (st != SPH_OK)
         io_probe_close(log);
     return st;
@@ -110,7 +60,7 @@ sph_status io_probe_write(io_probe_log *log, double time, const double *v, int n
     char *line = sb_take(&b);
     if (!line)
         return err_set(err, SPH_ERR_RUNTIME, "out of memory formatting a line of %s", log->path);
-    sph_status st = write_whole(log, line, strlen(line), err);
+    sph_status st = io_append_whole(log->fp, log->path, line, strlen(line), err);
     free(line);
     return st;
 }
