@@ -106,13 +106,12 @@ static double scene_particle_estimate(const scene *sc, int layers, double *emitt
     for (int q = 0; q < sc->ninlets; q++) { /* every layer an inlet lets in by the end */
         const scene_inlet *in = &sc->inlets[q];
         const double sp = in->spacing > 0 ? in->spacing : sc->spacing;
-        double across = 1.0, u = 0.0;
-        for (int k = 0; k < sc->dim; k++) {
-            if (in->box.lo[k] == in->box.hi[k])
-                u = fabs(in->velocity[k]);
-            else
+        const int axis = scene_inlet_axis(in, sc->dim);
+        const double u = fabs(in->velocity[axis]);
+        double across = 1.0;
+        for (int k = 0; k < sc->dim; k++)
+            if (k != axis)
                 across *= floor((in->box.hi[k] - in->box.lo[k]) / sp + 1e-9);
-        }
         const double t1 = in->stop >= 0 && in->stop < sc->t_end ? in->stop : sc->t_end;
         if (t1 >= in->start)
             *emitted += across * (floor((t1 - in->start) * u / sp) + 1.0);

@@ -349,10 +349,7 @@ sph_status build_inlets(sph_sim *sim, double t)
         if (t < in->start)
             continue;
         const double sp = in->spacing > 0 ? in->spacing : sc->spacing;
-        int axis = 0;
-        for (int a = 0; a < dim; a++)
-            if (in->box.lo[a] == in->box.hi[a])
-                axis = a;
+        const int axis = scene_inlet_axis(in, dim);
         const double u = in->velocity[axis], speed = fabs(u);
         const double tt = (in->stop >= 0 && t > in->stop) ? in->stop : t;
         const int64_t due = (int64_t)floor((tt - in->start) * speed / sp) + 1;

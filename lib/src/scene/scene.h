@@ -93,6 +93,15 @@ typedef struct scene_inlet { /* a velocity inlet: whole lattice layers enter at 
     double start, stop;      /* s; stop < 0 = never */
 } scene_inlet;
 
+/* The inlet's flow axis: the one along which its face is flat (lo == hi; checked unique). */
+static inline int scene_inlet_axis(const scene_inlet *in, int dim)
+{
+    for (int a = 0; a < dim; a++)
+        if (in->box.lo[a] == in->box.hi[a])
+            return a;
+    return 0;
+}
+
 typedef struct scene_outlet { /* a domain face through which particles leave */
     int face;                 /* 0..5: x-, x+, y-, y+, z-, z+ (axis face / 2, upper face % 2) */
 } scene_outlet;

@@ -137,11 +137,7 @@ void boundary_outflow(sph_sim *sim)
  * less than one kernel support downstream of it. */
 static int in_inlet_buffer(const sph_sim *sim, const scene_inlet *in, const double *x)
 {
-    const int dim = sim->sc.dim;
-    int axis = 0;
-    for (int a = 0; a < dim; a++)
-        if (in->box.lo[a] == in->box.hi[a])
-            axis = a;
+    const int dim = sim->sc.dim, axis = scene_inlet_axis(in, dim);
     const double d = (x[axis] - in->box.lo[axis]) * (in->velocity[axis] > 0 ? 1.0 : -1.0);
     if (!(d >= 0.0 && d < sim->model.support))
         return 0;
