@@ -4,8 +4,6 @@
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <sys/types.h>
 
 #include "io/files.h"
 
@@ -32,30 +30,8 @@ sph_status io_energy_open(io_energy_log *log, const char *dir, const char *name,
     log->fp = NULL;
     log->flows = flows;
     const char *energy_header = flows ? energy_header_flows : energy_header_plain;
-    char file[512];
-    int k = snprintf(file, sizeof file, "%s_energy.csv", name);
-    if (k < 0 || (size_t)k >= sizeof file || !io_join_path(log->path, sizeof log->path, dir, file))
-        return err_set(err, SPH_ERR_INPUT, "energy log path too long: %s/%s", dir ? dir : "",
-                       name);
-    int fresh = 1;
-    if (append) {
-        sph_status st = io_keep_rows(log->path, energy_header, before_step, &first_step, err);
-        if (st != SPH_OK)
-            return st;
-        struct stat sb;
-        fresh = stat(log->path, &sb) != 0;
-    }
-    log->fp = fopen(log->path, fresh ? "w" : "a");
-    if (!log->fp)
-        return err_set(err, SPH_ERR_RUNTIME, "cannot open %s: %s", log->path, strerror(errno));
-    setvbuf(log->fp, NULL, _IONBF, 0); /* lines go out whole by write(2): see io_energy_write */
-    if (fresh && (fputs(energy_header, log->fp) < 0 || fflush(log->fp) != 0)) {
-        int e = errno;
-        fclose(log->fp);
-        log->fp = NULL;
-        return err_set(err, SPH_ERR_RUNTIME, "cannot write %s: %s", log->path, strerror(e));
-    }
-    return SPH_OK;
+    return io_log_open(&log->fp, log->path, sizeof log->path, dir, name, "_energy.csv",
+                       "energy log", energy_header, append, before_step, &first_step, err);
 }
 
 sph_status io_energy_write(io_energy_log *log, const io_energy_row *w, sph_error *err)

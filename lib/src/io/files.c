@@ -206,3 +206,32 @@ sph_status io_keep_rows(const char *path, const char *header,
     free(text);
     return st;
 }
+
+sph_status io_log_open(FILE **fp, char *path, size_t cap, const char *dir, const char *name,
+                       const char *suffix, const char *what, const char *header, int append,
+                       int (*keep)(const char *line, void *ctx), void *ctx, sph_error *err)
+{
+    *fp = NULL;
+    char file[512];
+    int k = snprintf(file, sizeof file, "%s%s", name, suffix);
+    if (k < 0 || (size_t)k >= sizeof file || !io_join_path(path, cap, dir, file))
+        return err_set(err, SPH_ERR_INPUT, "%s path too long: %s/%s", what, dir ? dir : "",
+                       name);
+    int fresh = 1;
+    if (append) {
+        sph_status st = io_keep_rows(path, header, keep, ctx, err);
+        if (st != SPH_OK)
+            return st;
+        struct stat sb;
+        fresh = stat(path, &sb) != 0;
+    }
+    if (!(*fp = fopen(path, fresh ? "w" : "a")))
+        return err_set(err, SPH_ERR_RUNTIME, "cannot open %s: %s", path, strerror(errno));
+    setvbuf(*fp, NULL, _IONBF, 0); /* lines go out whole by write(2): io_append_whole */
+    sph_status st = fresh ? io_append_whole(*fp, path, header, strlen(header), err) : SPH_OK;
+    if (st != SPH_OK) {
+        fclose(*fp);
+        *fp = NULL;
+    }
+    return st;
+}

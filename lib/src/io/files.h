@@ -59,6 +59,14 @@ sph_status io_append_whole(FILE *fp, const char *path, const char *text, size_t 
 sph_status io_keep_rows(const char *path, const char *header,
                         int (*keep)(const char *line, void *ctx), void *ctx, sph_error *err);
 
+/* Open the CSV log "<dir>/<name><suffix>" (path, cap >= 1024, receives its path) for
+ * appending whole lines through an unbuffered stream: fresh (header written), or with
+ * append the old file first rewritten by io_keep_rows(keep, ctx) and continued (a missing
+ * one starts fresh). *fp is NULL on failure. `what` names the log in messages. */
+sph_status io_log_open(FILE **fp, char *path, size_t cap, const char *dir, const char *name,
+                       const char *suffix, const char *what, const char *header, int append,
+                       int (*keep)(const char *line, void *ctx), void *ctx, sph_error *err);
+
 /* Create dir and its missing parents (mode 0755); existing ones are fine. NULL or "" is the
  * current directory: nothing to do. The path is cut to 1023 bytes. */
 sph_status io_make_dirs(const char *dir, sph_error *err);

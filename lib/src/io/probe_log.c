@@ -4,9 +4,6 @@
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <sys/types.h>
-#include <unistd.h>
 
 #include "base/strbuf.h"
 #include "io/files.h"
@@ -22,29 +19,8 @@ static int up_to_time(const char *line, void *ctx)
 sph_status io_probe_open(io_probe_log *log, const char *dir, const char *name,
                          const char *header, int append, double keep_time, sph_error *err)
 {
-    log->fp = NULL;
-    char file[512];
-    int k = snprintf(file, sizeof file, "%s_probes.csv", name);
-    if (k < 0 || (size_t)k >= sizeof file || !io_join_path(log->path, sizeof log->path, dir, file))
-        return err_set(err, SPH_ERR_INPUT, "probe file path too long: %s/%s", dir ? dir : "",
-                       name);
-    int fresh = 1;
-    if (append) {
-        sph_status st = io_keep_rows(log->path, header, up_to_time, &keep_time, err);
-        if (st != SPH_OK)
-            return st;
-        struct stat sb;
-        fresh = stat(log->path, &sb) != 0;
-    }
-    log->fp = fopen(log->path, fresh ? "w" : "a");
-    if (!log->fp)
-        return err_set(err, SPH_ERR_RUNTIME, "cannot open %s: %s", log->path, strerror(errno));
-    setvbuf(log->fp, NULL, _IONBF, 0);
-    sph_status st = fresh ? io_append_whole(log->fp, log->path, header, strlen(header), err)
-                          : SPH_OK;
-    if (st != SPH_OK)
-        io_probe_close(log);
-    return st;
+    return io_log_open(&log->fp, log->path, sizeof log->path, dir, name, "_probes.csv",
+                       "probe file", header, append, up_to_time, &keep_time, err);
 }
 
 sph_status io_probe_write(io_probe_log *log, double time, const double *v, int n,
