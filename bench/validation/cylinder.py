@@ -44,6 +44,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from summary import write_summary  # noqa: E402
+
 REPO = Path(__file__).resolve().parents[2]
 SCENE = REPO / "drivers" / "scenes" / "cylinder_in_tank_2d.yaml"
 CASE = "cylinder"
@@ -106,12 +109,8 @@ def main():
     dev_l = fy[win].mean() / (RHO * G * inside * spacing * spacing) - 1.0
     metrics.append(("buoyancy_lattice", dev_l, float("nan"), True))
 
-    with open(out / (CASE + "_summary.csv"), "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(["case", "metric", "value", "target", "pass"])
-        for m, v, tg, ok in metrics:
-            w.writerow([CASE, m, "%.6g" % v, "" if math.isnan(tg) else "%g" % tg,
-                        "true" if ok else "false"])
+    write_summary(out / (CASE + "_summary.csv"),
+                  [(CASE, m, float(v), float(tg), bool(ok)) for m, v, tg, ok in metrics])
 
     fig, ax = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     ax[0].plot(t, fy / b, color="k", label="f_y / (rho g pi r^2)")

@@ -51,6 +51,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from summary import write_summary  # noqa: E402
+
 REPO = Path(__file__).resolve().parents[2]
 SCENE = REPO / "drivers" / "scenes" / "poiseuille_2d.yaml"
 L, NU, F = 0.1, 1.0e-3, 8.0e-3
@@ -152,13 +155,7 @@ def main():
                  (c, "shape_error", r["shape"], "", "true"),
                  (c, "dt", r["dt"], "", "true"),
                  (c, "steps", r["steps"], "", "true"), (c, "wall_s", r["wall"], "", "true")]
-    with open(out / "poiseuille_summary.csv", "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(["case", "metric", "value", "target", "pass"])
-        for c, m, v, tg, p in rows:
-            w.writerow([c, m, "%.6g" % v if isinstance(v, float) else v,
-                        "%.6g" % tg if isinstance(tg, float) else tg,
-                        p if isinstance(p, str) else ("true" if p else "false")])
+    write_summary(out / "poiseuille_summary.csv", rows)
     with open(out / "poiseuille_profiles.csv", "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["N", "t", "y", "u", "series"])

@@ -45,6 +45,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from summary import write_summary  # noqa: E402
+
 REPO = Path(__file__).resolve().parents[2]
 SCENE = REPO / "drivers" / "scenes" / "hydrostatic_tank_wcsph.yaml"
 CASE = "hydrostatic_probes"
@@ -127,11 +130,8 @@ def main():
     q = np.abs(col["flow.mass_flow[kg/(m s)]"]).max()
     metrics.append(("flow", q, 1e-9 * k, q < 1e-9 * k))
 
-    with open(out / (CASE + "_summary.csv"), "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(["case", "metric", "value", "target", "pass"])
-        for m, v, tg, ok in metrics:
-            w.writerow([CASE, m, "%.6g" % v, "%g" % tg, "true" if ok else "false"])
+    write_summary(out / (CASE + "_summary.csv"),
+                  [(CASE, m, float(v), float(tg), bool(ok)) for m, v, tg, ok in metrics])
 
     fig, ax = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     for z in DEPTHS:

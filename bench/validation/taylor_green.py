@@ -51,6 +51,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from summary import write_summary  # noqa: E402
+
 REPO = Path(__file__).resolve().parents[2]
 SCENE = REPO / "drivers" / "scenes" / "taylor_green_2d.yaml"
 L, U, NU = 1.0, 1.0, 0.01
@@ -155,13 +158,7 @@ def main():
         elif row[4] == "":
             row = (row[0], row[1], row[2], row[3], "true")
         fixed.append(row)
-    with open(out / "taylor_green_summary.csv", "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(["case", "metric", "value", "target", "pass"])
-        for c, m, v, tg, p in fixed:
-            w.writerow([c, m, "%.6g" % v if isinstance(v, float) else v,
-                        "%.6g" % tg if isinstance(tg, float) else tg,
-                        p if isinstance(p, str) else ("true" if p else "false")])
+    write_summary(out / "taylor_green_summary.csv", fixed)
     with open(out / "taylor_green_history.csv", "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["N", "t", "ke_over_ke0", "exact"])
