@@ -17,6 +17,7 @@
 #include "geometry/shape.h"
 #include "model.h"
 #include "state.h"
+#include "test_sim.h"
 #include "test_util.h"
 
 using namespace sphtest;
@@ -476,28 +477,6 @@ TEST(Geometry, CsgIdentities)
 
 // ---- runs ------------------------------------------------------------------------------
 
-struct Sim {
-    sph_sim *sim = nullptr;
-    Sim() { sph_sim_create(&sim); }
-    ~Sim() { sph_sim_destroy(sim); }
-    sph_status init_text(const std::string &text)
-    {
-        sph_status st = sph_sim_load_scene_text(sim, text.c_str(), "shapes_test.yaml");
-        if (st)
-            return st;
-        sph_run_options o{};
-        o.write_outputs = 0;
-        return sph_sim_init(sim, &o, nullptr);
-    }
-    const double *field(const char *name, size_t *n)
-    {
-        const void *d = nullptr;
-        int comp = 0;
-        char type = 0;
-        EXPECT_EQ(sph_sim_field(sim, name, &d, n, &comp, &type), SPH_OK) << name;
-        return (const double *)d;
-    }
-};
 
 // A single particle (no neighbours, no gravity, no viscosity: it flies straight) thrown at a
 // solid sphere off its centre line: after the collision it sits on the surface, its normal
@@ -524,7 +503,7 @@ run: {end_time: 1}
 checks: {speed_factor: 0}
 )", lambda);
         Sim s;
-        ASSERT_EQ(s.init_text(text), SPH_OK) << sph_sim_error(s.sim);
+        ASSERT_EQ(s.start(text), SPH_OK) << sph_sim_error(s.sim);
         size_t n = 0;
         ASSERT_EQ(sph_sim_particle_count(s.sim), 1u);
         const double c[3] = {1.2, 1.0, 1.0}, r = 0.3;
@@ -586,7 +565,7 @@ run: {end_time: 0.01}
 TEST(GeometryRun, FluidNeverInsideSolidAndWallParticlesFillItsSkin)
 {
     Sim s;
-    ASSERT_EQ(s.init_text(kSolidTank), SPH_OK) << sph_sim_error(s.sim);
+    ASSERT_EQ(s.start(kSolidTank), SPH_OK) << sph_sim_error(s.sim);
     const scene &sc = s.sim->sc;
     ASSERT_NE(sc.geom, nullptr);
     const int solid = sc.solids[0].shape_index;
@@ -638,7 +617,7 @@ TEST(GeometryRun, RotatingAndShearedBlocksStartWithTheirVelocityField)
 {
     {
         Sim s;
-        ASSERT_EQ(s.init_text(R"(scene: {name: spin, dimension: 2}
+        ASSERT_EQ(s.start(R"(scene: {name: spin, dimension: 2}
 domain: {lo: [0, 0], hi: [1, 1]}
 geometry: {shapes: [{name: disc, type: sphere, centre: [0.5, 0.5], radius: 0.2}]}
 fluid:
@@ -660,7 +639,7 @@ run: {end_time: 1}
     }
     {
         Sim s;
-        ASSERT_EQ(s.init_text(R"(scene: {name: shear, dimension: 3}
+        ASSERT_EQ(s.start(R"(scene: {name: shear, dimension: 3}
 domain: {lo: [0, 0, 0], hi: [1, 1, 1]}
 fluid:
   spacing: 0.1
@@ -685,7 +664,7 @@ run: {end_time: 1}
 TEST(GeometryRun, BlockWhoseShapeFillsNothingIsRefused)
 {
     Sim s;
-    sph_status st = s.init_text(R"(scene: {name: empty, dimension: 2}
+    sph_status st = s.start(R"(scene: {name: empty, dimension: 2}
 domain: {lo: [0, 0], hi: [1, 1]}
 geometry: {shapes: [{name: far, type: sphere, centre: [0.8, 0.8], radius: 0.05}]}
 fluid:

@@ -18,26 +18,13 @@
 #include "schemes/wcsph_pairs.h"
 #include "state.h"
 #include "step/rates.h"
+#include "test_sim.h"
 #include "test_util.h"
 
 using namespace sphtest;
 
 namespace {
 
-struct Sim {
-    sph_sim *sim = nullptr;
-    Sim() { sph_sim_create(&sim); }
-    ~Sim() { sph_sim_destroy(sim); }
-    sph_status start(const std::string &text)
-    {
-        sph_status st = sph_sim_load_scene_text(sim, text.c_str(), "test.yaml");
-        if (st != SPH_OK)
-            return st;
-        sph_run_options o = {nullptr, 0, 0, 0};
-        return sph_sim_init(sim, &o, nullptr);
-    }
-    template <class T> T *field(int f) const { return (T *)fields_data(&sim->reg, f); }
-};
 
 // The coordinate's cell along k, as the grid computes it (unclamped).
 long cell_of(const cells_grid &g, int k, double x) { return (long)((x - g.lo[k]) * g.inv_size[k]); }

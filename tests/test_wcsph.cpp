@@ -18,6 +18,7 @@
 #include "schemes/wcsph_pairs.h"
 #include "physics/pairs.h"
 #include "state.h"
+#include "test_sim.h"
 #include "test_util.h"
 
 using namespace sphtest;
@@ -47,29 +48,6 @@ std::string column_scene(const std::string &integrator, double spacing, double e
     return s.str();
 }
 
-struct Sim {
-    sph_sim *sim = nullptr;
-    Sim() { sph_sim_create(&sim); }
-    ~Sim() { sph_sim_destroy(sim); }
-    sph_status start(const std::string &text)
-    {
-        sph_status st = sph_sim_load_scene_text(sim, text.c_str(), "test.yaml");
-        if (st != SPH_OK)
-            return st;
-        sph_run_options o = {nullptr, 0, 0, 0};
-        return sph_sim_init(sim, &o, nullptr);
-    }
-    sph_status run_to_end()
-    {
-        while (!sph_sim_done(sim)) {
-            sph_status st = sph_sim_step(sim);
-            if (st != SPH_OK)
-                return st;
-        }
-        return SPH_OK;
-    }
-    template <class T> T *field(int f) const { return (T *)fields_data(&sim->reg, f); }
-};
 
 TEST(WcsphPairs, TaitDensityInvertsTaitPressure)
 {
