@@ -18,7 +18,7 @@ pkgs=(build-essential cmake ninja-build pkg-config
       clang libclang-rt-14-dev)
 missing=()
 for p in "${pkgs[@]}"; do
-  # The status captured first: `| grep -q` under pipefail fails when grep closes the pipe
+  # The status captured first: grep -q reading a pipe under pipefail fails when grep closes it
   # before the writer is done (SIGPIPE).
   status=$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)
   case "$status" in

@@ -316,8 +316,8 @@ verify)
 parallel_snapshot)
     # Snapshots written collectively by 3 ranks (parallel HDF5, one hyperslab a rank) equal
     # the plain run's, hold every particle in the global shape, and restart on 2 ranks.
-    # ldd's output captured first: `ldd | grep -q` under pipefail fails when grep exits at
-    # the first match while ldd is still writing (SIGPIPE).
+    # ldd's output captured first: grep -q reading ldd through a pipe, under pipefail, fails
+    # when grep exits at the first match while ldd is still writing (SIGPIPE).
     libs=$(ldd "$sph") || fail "ldd $sph"
     grep -q libhdf5_openmpi <<< "$libs" || fail "$sph is not linked with the Open MPI build of HDF5"
     s="$scenes/dam_break_2d.yaml"

@@ -16,7 +16,7 @@ cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSPH_WITH_MPI=O
 grep "^-- HDF5: " "$build.log" || true
 grep -q "parallel: ON" "$build.log" || fail "the MPICH build did not choose a parallel HDF5 (see $build.log)"
 cmake --build "$build" -j 2 >> "$build.log" 2>&1 || { tail -30 "$build.log" >&2; fail "build"; }
-# ldd's output captured first (no `ldd | grep -q` under pipefail: SIGPIPE).
+# ldd's output captured first: grep -q reading a pipe under pipefail can fail (SIGPIPE).
 libs=$(ldd "$build/lib/libsph.so") || fail "ldd"
 grep -q "libmpich\.so" <<< "$libs" || fail "libsph.so does not link MPICH: $libs"
 grep -q "libhdf5_mpich" <<< "$libs" || fail "libsph.so does not link MPICH's HDF5: $libs"
