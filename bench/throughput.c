@@ -10,6 +10,17 @@
  * particle of three models (euler with no optional field, rk4, euler with every optional
  * field). Targets are printed next to the figures with PASS or MISS.
  *
+ * The roofline figures (bench/roofline/hw_peak.c, built with -O3 -march=native): the core's
+ * clock (a calibrated chain of dependent adds, and /proc/cpuinfo's figure next to it), its
+ * double-precision peak on one thread (a multiply-add kernel over independent
+ * accumulators), its memory bandwidth on one thread (a STREAM triad, 24 bytes an element),
+ * and for each pass the flops of one pair interaction counted from the pair functions
+ * (pair_flops below), the GFLOP/s per core the pass reaches, its fraction of the peak, the
+ * cycles per pair and the arithmetic intensity (the pass's flops over the bytes of the
+ * resident particle state, which the pass reads at least once: an upper bound on the
+ * intensity). --scheme wcsph runs the weakly-compressible scheme instead of the graphics
+ * one; the dimension is the scene's.
+ *
  * Every timed run builds a fresh simulation from the same scene and overrides, so each
  * thread count starts from the identical initial state; the final positions and velocities
  * are hashed and compared across runs (the library promises bit-identical results for any
@@ -36,7 +47,10 @@
 #include <omp.h>
 #endif
 
+#include <malloc.h>
+
 #include "base/comm.h"
+#include "hw_peak.h"
 #include "state.h"
 #include "step/rates.h"
 #include "sph/sph.h"
@@ -94,7 +108,10 @@ typedef struct bench_opts {
     const char *scene; /* NULL: look for the large scene next to the sources, else built-in */
     const bench_config *timed[MAX_CONFIGS];
     int ntimed;
+    int wcsph; /* --scheme wcsph */
 } bench_opts;
+
+static int g_wcsph; /* the scheme the simulations are built with (--scheme) */
 
 static void usage(FILE *f)
 {
@@ -111,7 +128,10 @@ static void usage(FILE *f)
             "  --scene FILE   scene file (default: " LARGE_SCENE " if present, else the\n"
             "                 built-in dam break with fluid.spacing reduced to >= %d particles)\n"
             "  --configs LIST timed configurations among euler, rk4, euler_all (default euler);\n"
-            "                 bytes per particle are reported for all three regardless\n",
+            "                 bytes per particle are reported for all three regardless\n"
+            "  --scheme S     graphics (default: Mueller kernels) or wcsph (Wendland C2,\n"
+            "                 continuity with delta-SPH, artificial viscosity; a scene of the\n"
+            "                 wcsph scheme keeps its own settings)\n",
             MIN_PARTICLES);
 }
 
@@ -160,6 +180,9 @@ static int parse_opts(int argc, char **argv, bench_opts *o)
             o->csv = v;
         else if (strcmp(a, "--scene") == 0)
             o->scene = v;
+        else if (strcmp(a, "--scheme") == 0 && (strcmp(v, "graphics") == 0 ||
+                                                strcmp(v, "wcsph") == 0))
+            o->wcsph = strcmp(v, "wcsph") == 0;
         else if (strcmp(a, "--spacing") == 0) {
             char *end;
             o->spacing = strtod(v, &end);
@@ -295,7 +318,7 @@ static sph_sim *build_sim(const bench_config *cfg, double spacing, long run_step
         return NULL;
     }
     /* The graphics scheme (Müller kernels) with about 30 neighbours per particle in 3D. */
-    const char *keys[][2] = {
+    const char *gkeys[][2] = {
         {"kernel.density", "poly6"},
         {"kernel.pressure", "spiky"},
         {"kernel.viscosity", "viscosity"},
@@ -306,15 +329,38 @@ static sph_sim *build_sim(const bench_config *cfg, double spacing, long run_step
         {"physics.internal_energy", cfg->optional ? "true" : "false"},
         {"physics.surface", cfg->optional ? "true" : "false"},
     };
-    for (size_t k = 0; k < sizeof keys / sizeof keys[0] && st == SPH_OK; k++)
-        st = set_key(sim, keys[k][0], keys[k][1]);
+    /* The weakly-compressible scheme as drivers/scenes/dam_break_2d_wcsph.yaml runs it, on a
+     * scene of the graphics scheme (a wcsph scene keeps its own keys). */
+    const char *wkeys[][2] = {
+        {"scheme.name", "wcsph"},           {"scheme.kernel", "wendland_c2"},
+        {"kernel.h_factor", "1.3"},         {"scheme.density", "continuity"},
+        {"scheme.delta", "0.1"},            {"scheme.artificial_viscosity", "0.1"},
+        {"fluid.viscosity", "0"},           {"integrator.adaptive", "true"},
+        {"integrator.cfl", "0.2"},          {"integrator.name", cfg->integrator},
+        {"physics.xsph", cfg->optional ? "true" : "false"},
+        {"physics.internal_energy", cfg->optional ? "true" : "false"},
+        {"physics.surface", cfg->optional ? "true" : "false"},
+    };
+    const int wc_scene = sim->sc.scheme == SCHEME_WCSPH;
+    const size_t nk = g_wcsph ? (wc_scene ? 0 : sizeof wkeys / sizeof wkeys[0])
+                              : sizeof gkeys / sizeof gkeys[0];
+    for (size_t k = 0; k < nk && st == SPH_OK; k++)
+        st = g_wcsph ? set_key(sim, wkeys[k][0], wkeys[k][1])
+                     : set_key(sim, gkeys[k][0], gkeys[k][1]);
+    for (size_t k = 9; g_wcsph && wc_scene && k < sizeof wkeys / sizeof wkeys[0] && st == SPH_OK;
+         k++)
+        st = set_key(sim, wkeys[k][0], wkeys[k][1]); /* the configuration's own keys */
     /* XSPH runs only with eps > 0; the seed's runs use 0.4. */
     if (st == SPH_OK && cfg->optional && !(sim->sc.xsph_eps > 0))
         st = set_key(sim, "physics.xsph_eps", "0.4");
-    if (st == SPH_OK && spacing > 0) {
-        char buf[64];
+    if (st == SPH_OK && spacing > 0 && spacing != sim->sc.spacing) {
+        /* dt scaled with the spacing, so the sound CFL number stays the scene's */
+        char buf[64], dtb[64];
         snprintf(buf, sizeof buf, "%.17g", spacing);
+        snprintf(dtb, sizeof dtb, "%.17g", sim->sc.dt * spacing / sim->sc.spacing);
         st = set_key(sim, "fluid.spacing", buf);
+        if (st == SPH_OK)
+            st = set_key(sim, "integrator.dt", dtb);
     }
     if (st != SPH_OK) {
         sph_sim_destroy(sim);
@@ -394,6 +440,53 @@ static uint64_t state_hash(const sph_sim *sim)
     return h;
 }
 
+/* ---------------------------------------------------------------- flops and memory */
+
+/* Flops of one pair interaction, counted from the pair functions and the loops that call
+ * them (each +, -, *, / and sqrt one flop; comparisons and branches none; D the dimension):
+ * - the distance (physics/gather.inc): D differences, D squares, D - 1 sums: 3D - 1;
+ * - graphics force pair (schemes/graphics_loops.inc, the spiky/viscosity fast path): sqrt
+ *   1, h - r 1, spiky dW/dr / r 3, phys_pressure_factor 4, the pressure sum 2D; with
+ *   viscosity phys_viscosity_factor 3 and (v_j - v_i) fv summed 3D:
+ *   3D 35 (23 without viscosity), 2D 27 (18);
+ * - wcsph force pair (schemes/wcsph_loops.inc, Wendland C2): sqrt 1, phys_wendland_dwdr_r 5,
+ *   (v_i - v_j) . dx 3D, phys_wc_accel_factor 4, the sum 2D; continuity 3; delta-SPH
+ *   g . dx 2D and phys_delta_diffusion with its sum 8; Monaghan's Pi 7 (approaching pairs
+ *   only; counted for every pair, so the figure is an upper bound by 7 flops a receding
+ *   pair): 3D 57, 2D 47 with all three;
+ * - density pair (physics/density_loops.inc, poly6): h^2 - r^2 1, cw d^3 3, m_j W and the
+ *   sum 2: 3D 14, 2D 11. */
+static int pair_flops_force(const sph_sim *sim)
+{
+    const int D = sim->sc.dim;
+    int f = 3 * D - 1;
+    if (sim->sc.scheme == SCHEME_WCSPH) {
+        f += 1 + 5 + 3 * D + 4 + 2 * D;
+        if (sim->model.continuity)
+            f += 3 + (sim->sc.delta > 0 ? 2 * D + 8 : 0);
+        if (sim->sc.av_alpha > 0)
+            f += 7;
+    } else {
+        f += 1 + 1 + 3 + 4 + 2 * D;
+        if (sim->model.viscosity)
+            f += 3 + 3 * D;
+    }
+    return f;
+}
+
+/* 0 when the scene has no summation density pass (wcsph with the continuity density). */
+static int pair_flops_density(const sph_sim *sim)
+{
+    return sim->model.summation ? 3 * sim->sc.dim - 1 + 6 : 0;
+}
+
+/* Bytes the heap holds now (glibc: arena chunks in use and mmapped blocks). */
+static double heap_bytes(void)
+{
+    struct mallinfo2 mi = mallinfo2();
+    return (double)mi.uordblks + (double)mi.hblkhd;
+}
+
 /* ---------------------------------------------------------------- statistics */
 
 static int cmp_double(const void *a, const void *b)
@@ -421,6 +514,7 @@ typedef struct run_result {
     double stage[SIM_T_COUNT]; /* s, timed steps */
     double other;              /* wall minus the stages: checks, emitters, bookkeeping */
     double foreign;            /* share of the machine's cores busy with other work */
+    double heap_pp;            /* heap bytes per particle after the warm-up (the first run) */
     uint64_t hash;
 } run_result;
 
@@ -428,6 +522,7 @@ static int timed_run(const bench_opts *o, const bench_config *cfg, double spacin
                      int count, pair_counts *pc0, pair_counts *pc1, run_result *res)
 {
     set_threads(threads);
+    const double heap0 = heap_bytes();
     sph_sim *sim = build_sim(cfg, spacing, o->warmup + o->steps);
     if (!sim)
         return 0;
@@ -437,6 +532,7 @@ static int timed_run(const bench_opts *o, const bench_config *cfg, double spacin
             fprintf(stderr, "bench_throughput: warm-up step %ld: %s\n", s, sph_sim_error(sim));
             ok = 0;
         }
+    res->heap_pp = (heap_bytes() - heap0) / (double)sph_sim_particle_count(sim);
     if (ok && count)
         ok = count_pairs(sim, pc0);
     double t0[SIM_T_COUNT], t1[SIM_T_COUNT];
@@ -495,6 +591,7 @@ int main(int argc, char **argv)
         usage(stderr);
         return 2;
     }
+    g_wcsph = o.wcsph;
 
     int procs = 1;
 #ifdef _OPENMP
@@ -573,11 +670,16 @@ int main(int argc, char **argv)
     printf("scene    : %s (%s), spacing %.6g m, N %zu%s\n",
            g_scene_path[0] ? g_scene_path : "built-in default", sph_sim_scene_name(probe),
            spacing, N, N >= MIN_PARTICLES ? "" : "  (below 100k: MISS)");
-    printf("kernels  : density %s, pressure %s, viscosity %s; h %.6g m, support %.6g m, "
-           "grid %dx%dx%d cells\n",
-           scene_kernel_name(probe->sc.k_density), scene_kernel_name(probe->sc.k_pressure),
-           scene_kernel_name(probe->sc.k_viscosity), probe->model.kd.h, probe->model.support,
-           probe->grid.n[0], probe->grid.n[1], probe->grid.n[2]);
+    if (probe->sc.scheme == SCHEME_WCSPH)
+        printf("kernels  : wcsph, every sum %s; h %.6g m, support %.6g m, grid %dx%dx%d cells\n",
+               scene_kernel_name(probe->sc.k_scheme), probe->model.kd.h, probe->model.support,
+               probe->grid.n[0], probe->grid.n[1], probe->grid.n[2]);
+    else
+        printf("kernels  : density %s, pressure %s, viscosity %s; h %.6g m, support %.6g m, "
+               "grid %dx%dx%d cells\n",
+               scene_kernel_name(probe->sc.k_density), scene_kernel_name(probe->sc.k_pressure),
+               scene_kernel_name(probe->sc.k_viscosity), probe->model.kd.h,
+               probe->model.support, probe->grid.n[0], probe->grid.n[1], probe->grid.n[2]);
     printf("physics  : viscosity %s (mu %g Pa s), stiffness %g, rest density %g, dt %g s%s\n",
            probe->model.viscosity ? "on" : "off", probe->sc.viscosity, probe->sc.stiffness,
            probe->sc.rest_density, probe->sc.dt, probe->sc.adaptive ? " (adaptive)" : "");
@@ -585,7 +687,25 @@ int main(int argc, char **argv)
            o.steps, o.warmup, o.repeats);
     const char *stage_names[SIM_T_COUNT];
     sph_sim_stage_times(probe, NULL, stage_names, SIM_T_COUNT);
+    const int fl_force = pair_flops_force(probe), fl_dens = pair_flops_density(probe);
+    const int dim = probe->sc.dim;
+    const char *scheme = probe->sc.scheme == SCHEME_WCSPH ? "wcsph" : "graphics";
     sph_sim_destroy(probe);
+
+    /* The core's limits, on this thread, before any timed run. */
+    double sink_fma = 0.0, sink_triad = 0.0;
+    const double ghz = hw_clock_ghz_measured(300), ghz_info = hw_clock_ghz_cpuinfo();
+    const double clock_ghz = ghz > 0 ? ghz : ghz_info;
+    const double peak = hw_fma_peak_gflops(300, &sink_fma);
+    const double peak_base = hw_fma_peak_gflops_baseline(300, &sink_fma);
+    const double triad = hw_triad_gbs(1L << 23, 30, &sink_triad);
+    printf("core     : clock %.3f GHz measured (dependent integer adds), %.3f GHz in "
+           "/proc/cpuinfo; peak %.2f GFLOP/s (multiply-add, one thread, -march=native), "
+           "%.2f GFLOP/s with the library's flags; triad %.2f GB/s (one thread, 3 x 64 MiB)%s\n",
+           ghz, ghz_info, peak, peak_base, triad, sink_fma + sink_triad == 0.0 ? " " : "");
+    printf("pairs    : %s %dD, %d flops a force pair, %d a density pair%s (without the "
+           "optional fields)\n\n",
+           scheme, dim, fl_force, fl_dens, fl_dens ? "" : " (no density pass)");
 
     /* Bytes per particle of the three models (no stepping needed). */
     size_t bytes[MAX_CONFIGS];
@@ -613,7 +733,13 @@ int main(int argc, char **argv)
                  "force_pairs_per_step,density_pairs_per_s_per_core,force_pairs_per_s_per_core");
     for (int k = 0; k < SIM_T_COUNT; k++)
         fprintf(csv, ",t_%s_s", stage_names[k]);
-    fprintf(csv, ",t_other_s,foreign_load,bytes_per_particle,speedup_vs_1thread,hash_match,machine,nproc\n");
+    fprintf(csv, ",t_other_s,foreign_load,bytes_per_particle,speedup_vs_1thread,hash_match,machine,nproc");
+    fprintf(csv, ",scheme,dim,clock_ghz,clock_ghz_cpuinfo,peak_gflops,triad_gbs,"
+                 "flops_per_density_pair,flops_per_force_pair,density_gflops_per_core,"
+                 "force_gflops_per_core,density_peak_fraction,force_peak_fraction,"
+                 "cycles_per_density_pair,cycles_per_force_pair,density_flops_per_byte,"
+                 "force_flops_per_byte,heap_bytes_per_particle,peak_gflops_baseline,"
+                 "force_baseline_fraction\n");
 
     int all_ok = 1, failed = 0;
     for (int ci = 0; ci < o.ntimed && !failed; ci++) {
@@ -729,6 +855,24 @@ int main(int argc, char **argv)
                     printf("   (oversubscribed: %ld cores)", nproc);
                 printf("\n");
             }
+        /* Roofline: the passes' flop rates per core against the core's peak and bandwidth;
+         * the intensity is the pass's flops over the resident state (bytes_per_particle). */
+        const double ai_d = fl_dens * dens / ((double)N * (double)bytes[cidx]);
+        const double ai_f = fl_force * forc / ((double)N * (double)bytes[cidx]);
+        for (int ti = 0; ti < o.nthreads; ti++) {
+            const double gd = med_dr[ti] * fl_dens * 1e-9, gf = med_fr[ti] * fl_force * 1e-9;
+            printf("  roofline at %d thread(s): force %.3g GFLOP/s/core (%.1f %% of peak, %.1f %% "
+                   "of the library-flags peak, %.0f cycles a pair)",
+                   o.threads[ti], gf, 100.0 * gf / peak, 100.0 * gf / peak_base,
+                   clock_ghz * 1e9 / med_fr[ti]);
+            if (fl_dens)
+                printf(", density %.3g GFLOP/s/core (%.1f %% of peak, %.0f cycles a pair)", gd,
+                       100.0 * gd / peak, clock_ghz * 1e9 / med_dr[ti]);
+            printf("\n");
+        }
+        printf("  intensity: force %.2f, density %.2f flops per resident byte; the bandwidth "
+               "roof there: %.3g and %.3g GFLOP/s\n",
+               ai_f, ai_d, ai_f * triad, ai_d * triad);
         printf("  final state bit-identical across all %d runs: %s\n\n", o.nthreads * R,
                hash_ok ? "yes" : "NO (determinism broken)");
         if (!hash_ok)
@@ -750,7 +894,16 @@ int main(int argc, char **argv)
                     fprintf(csv, "%.6g", med_wall[one] / med_wall[ti]);
                 fprintf(csv, ",%d,", rr->hash == ref);
                 csv_text(csv, model);
-                fprintf(csv, ",%ld\n", nproc);
+                fprintf(csv, ",%ld", nproc);
+                const double dr_r = dens * rps * (double)o.steps / rr->stage[SIM_T_DENSITY] / T;
+                const double fr_r = forc * rps * (double)o.steps / rr->stage[SIM_T_FORCES] / T;
+                const double gd = fl_dens * dr_r * 1e-9, gf = fl_force * fr_r * 1e-9;
+                fprintf(csv, ",%s,%d,%.4f,%.4f,%.4f,%.4f,%d,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,"
+                             "%.6g,%.1f,%.4f,%.6g\n",
+                        scheme, dim, clock_ghz, ghz_info, peak, triad, fl_dens, fl_force,
+                        fl_dens ? gd : 0.0, gf, fl_dens ? gd / peak : 0.0, gf / peak,
+                        fl_dens ? clock_ghz * 1e9 / dr_r : 0.0, clock_ghz * 1e9 / fr_r, ai_d,
+                        ai_f, rr->heap_pp, peak_base, gf / peak_base);
             }
         free(res);
     }
@@ -766,7 +919,8 @@ int main(int argc, char **argv)
             fputc(',', csv);
         fprintf(csv, ",,,%zu,,,", bytes[c]);
         csv_text(csv, model);
-        fprintf(csv, ",%ld\n", nproc);
+        fprintf(csv, ",%ld,%s,%d,%.4f,%.4f,%.4f,%.4f,,,,,,,,,,,,%.4f,\n", nproc, scheme, dim,
+                clock_ghz, ghz_info, peak, triad, peak_base);
     }
     fclose(csv);
     printf("csv: %s\n", o.csv);

@@ -2,7 +2,12 @@
 """Chart of bench_throughput's CSV: median stage times per step for each thread count, and
 particle-steps per second per core against the target.
 
-usage: throughput_plot.py CSV PNG [--config NAME]   (default: the first timed config)
+usage: throughput_plot.py CSV PNG [--config NAME] [--roofline PNG]
+  --config NAME   the configuration of the stage chart (default: the first timed one); a
+                  CSV with the scheme and dim columns names them "euler graphics 3D"
+  --roofline PNG  also the roofline: each pass's GFLOP/s per core against its arithmetic
+                  intensity (flops per resident byte), under the measured peak (-march=native
+                  and the library's flags) and the triad bandwidth roof
 Needs matplotlib and numpy (Debian's /usr/bin/python3 has both)."""
 import csv
 import sys
@@ -18,12 +23,65 @@ TARGET_PSTEPS = 1.5e6
 
 def load(path):
     with open(path, newline="") as f:
-        return [r for r in csv.DictReader(f)]
+        rows = [r for r in csv.DictReader(f)]
+    for r in rows:
+        if r.get("scheme"):
+            r["config"] = "%s %s %sD" % (r["config"], r["scheme"], r["dim"])
+    return rows
+
+
+def roofline(rows, path):
+    """The passes of every timed (config, threads) on the roofs of the first row's core."""
+    timed = [r for r in rows if r["wall_s"] and r.get("peak_gflops")]
+    if not timed:
+        sys.stderr.write("throughput_plot.py: no roofline columns in the CSV\n")
+        return 1
+    first = timed[0]
+    peak, base, bw = (float(first[k]) for k in ("peak_gflops", "peak_gflops_baseline",
+                                                 "triad_gbs"))
+    fig, ax = plt.subplots(figsize=(8.5, 6))
+    ai = np.logspace(-2, 3, 200)
+    ax.plot(ai, np.minimum(peak, ai * bw), "k-", lw=1.5,
+            label="roof: %.1f GFLOP/s (FMA, -march=native), %.1f GB/s (triad)" % (peak, bw))
+    ax.plot(ai, np.minimum(base, ai * bw), "k--", lw=1,
+            label="roof with the library's flags: %.1f GFLOP/s" % base)
+    markers = {"1": "o", "2": "s"}
+    colours = {}
+    for c in dict.fromkeys(r["config"] for r in timed):
+        for t in sorted({r["threads"] for r in timed if r["config"] == c}):
+            rs = [r for r in timed if r["config"] == c and r["threads"] == t]
+            for pas, fill in (("force", True), ("density", False)):
+                if not float(rs[0]["flops_per_%s_pair" % pas] or 0):
+                    continue
+                g = float(np.median([float(r["%s_gflops_per_core" % pas]) for r in rs]))
+                x = float(rs[0]["%s_flops_per_byte" % pas])
+                col = colours.setdefault(c, "C%d" % len(colours))
+                ax.plot([x], [g], markers.get(t, "^"), color=col, ms=8,
+                        mfc=col if fill else "none",
+                        label="%s, %s pass, %s thr: %.2g GFLOP/s/core (%.1f %% of peak)"
+                        % (c, pas, t, g, 100 * g / peak))
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("arithmetic intensity: pair flops per byte of resident particle state")
+    ax.set_ylabel("GFLOP/s per core (median)")
+    ax.set_title("roofline of the pair passes (%s, one core; filled: force, open: density)"
+                 % first["machine"])
+    ax.legend(fontsize=6.5, loc="lower right")
+    ax.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    print("chart: %s" % path)
+    return 0
 
 
 def main(argv):
     args = [a for a in argv[1:]]
     config = None
+    roof = None
+    if "--roofline" in args:
+        i = args.index("--roofline")
+        roof = args[i + 1]
+        del args[i : i + 2]
     if "--config" in args:
         i = args.index("--config")
         config = args[i + 1]
@@ -99,6 +157,8 @@ def main(argv):
     fig.tight_layout()
     fig.savefig(args[1], dpi=120)
     print("chart: %s" % args[1])
+    if roof:
+        return roofline(rows, roof)
     return 0
 
 

@@ -425,11 +425,34 @@ static int cmd_run(int argc, char **argv)
         double sec[16];
         const char *names[16];
         int ns = sph_sim_stage_times(sim, sec, names, 16);
-        fprintf(stderr, "timings: ranks %d steps %ld particles %zu wall %.6f", sph_sim_ranks(sim),
-                sph_sim_step_index(sim) - step0, sph_sim_particle_count(sim), t_loop);
-        for (int i = 0; i < ns && i < 16; i++)
-            fprintf(stderr, " %s %.6f", names[i], sec[i]);
-        fputc('\n', stderr);
+        /* one write, so the other ranks' traffic lines cannot cut it */
+        char line[1024];
+        int len = snprintf(line, sizeof line, "timings: ranks %d steps %ld particles %zu wall %.6f",
+                           sph_sim_ranks(sim), sph_sim_step_index(sim) - step0,
+                           sph_sim_particle_count(sim), t_loop);
+        for (int i = 0; i < ns && i < 16 && len > 0 && (size_t)len < sizeof line; i++)
+            len += snprintf(line + len, sizeof line - (size_t)len, " %s %.6f", names[i], sec[i]);
+        if (len > 0 && (size_t)len < sizeof line - 1) {
+            line[len] = '\n';
+            fwrite(line, 1, (size_t)len + 1, stderr);
+        }
+    }
+    if (c.timings && sph_sim_ranks(sim) > 1) {
+        /* every rank's halo and migration volumes, one whole line each (one write, so lines
+         * of different ranks do not interleave) */
+        int64_t v[32];
+        const char *names[32];
+        int nv = sph_sim_comm_traffic(sim, v, names, 32);
+        char line[1024];
+        int len = snprintf(line, sizeof line, "traffic: rank %d ranks %d", sph_sim_rank(sim),
+                           sph_sim_ranks(sim));
+        for (int i = 0; i < nv && i < 32 && len > 0 && (size_t)len < sizeof line; i++)
+            len += snprintf(line + len, sizeof line - (size_t)len, " %s %lld", names[i],
+                            (long long)v[i]);
+        if (len > 0 && (size_t)len < sizeof line - 1) {
+            line[len] = '\n';
+            fwrite(line, 1, (size_t)len + 1, stderr);
+        }
     }
     if (is_root) {
         printf("wrote %s\n", sph_sim_xdmf_path(sim));

@@ -518,6 +518,20 @@ int sph_sim_stage_times(const sph_sim *sim, double *seconds, const char **names,
     return SIM_T_COUNT;
 }
 
+int sph_sim_comm_traffic(const sph_sim *sim, int64_t *counts, const char **names, int max)
+{
+    int n = max < DECOMP_TR_COUNT ? max : DECOMP_TR_COUNT;
+    for (int i = 0; i < n; i++) {
+        if (counts)
+            counts[i] = sim->dc.traffic[i];
+        if (names)
+            names[i] = decomp_traffic_names[i];
+    }
+    return DECOMP_TR_COUNT;
+}
+
+int sph_sim_rank(const sph_sim *sim) { return sim->dc.rank; }
+
 size_t sph_sim_bytes_per_particle(const sph_sim *sim)
 {
     /* the fields, the permutation scratch (largest element) and the grid's per-particle

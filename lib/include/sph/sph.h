@@ -154,6 +154,13 @@ int sph_sim_stage_times(const sph_sim *sim, double *seconds, const char **names,
 /* Bytes of per-particle storage: every registered field, the permutation scratch and the
  * grid's per-particle indices (capacity slack excluded). */
 size_t sph_sim_bytes_per_particle(const sph_sim *sim);
+/* What the slab decomposition moved on this rank since init (halo builds and refreshes,
+ * migrations: counts, records, bytes, messages; the owned particles and cell layers summed
+ * over the halo builds, for the halo share). Fills up to max entries, returns the number of
+ * counters; all zero on one rank. Not collective. */
+int sph_sim_comm_traffic(const sph_sim *sim, int64_t *counts, const char **names, int max);
+/* This process's MPI rank (0 without MPI). */
+int sph_sim_rank(const sph_sim *sim);
 
 /* Read-only access to a per-particle field of this rank by registry name ("position",
  * "velocity", "density", "id", ...). *count (may be NULL) receives the number of particles

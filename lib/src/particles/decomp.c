@@ -9,6 +9,12 @@
 /* Migration moves every field that follows the sort. */
 static const fields_sel SORT_SEL = {FIELD_SORT, 0, NULL, 0};
 
+const char *const decomp_traffic_names[DECOMP_TR_COUNT] = {
+    "halo_builds",  "halo_sent",          "halo_recv",          "halo_bytes_sent",
+    "halo_bytes_recv", "refreshes",       "refresh_bytes_sent", "refresh_bytes_recv",
+    "migrations",   "migr_sent",          "migr_recv",          "migr_bytes_sent",
+    "migr_bytes_recv", "messages",        "owned",              "layers"};
+
 void decomp_bind(decomp_state *dc, fields_registry *reg, cells_grid *grid, int f_pos, int dim,
                  const char *file, sph_error *err)
 {
@@ -253,6 +259,14 @@ sph_status decomp_migrate(decomp_state *dc)
         else
             fields_unpack(r, SORT_SEL, recv, arrived, at);
         dc->migrated = (int64_t)arrived;
+        int64_t *t = dc->traffic;
+        t[DECOMP_TR_MIGRATIONS]++;
+        t[DECOMP_TR_MIGR_SENT] += (int64_t)leaving;
+        t[DECOMP_TR_MIGR_RECV] += (int64_t)arrived;
+        t[DECOMP_TR_MIGR_BYTES_SENT] += (int64_t)(leaving * rb);
+        t[DECOMP_TR_MIGR_BYTES_RECV] += (int64_t)recv_bytes;
+        for (int q = 0; q < P; q++)
+            t[DECOMP_TR_MESSAGES] += counts[q] > 0;
     }
     free(recv), free(sendbuf), free(counts), free(dest), free(keep), free(idx);
     return comm_agree(st, dc->err);
@@ -269,8 +283,8 @@ static void layer_range(const decomp_state *dc, int l0, int l1, size_t *b, size_
 /* The one exchange engine: records of the selected fields of the owned particles in the
  * boundary layers go to both neighbours, and what arrived from below and from above is
  * returned (the caller unpacks it: a halo build appends, a refresh overwrites). */
-static sph_status exchange(decomp_state *dc, fields_sel sel, void **from_lo, size_t *n_lo,
-                           void **from_hi, size_t *n_hi)
+static sph_status exchange(decomp_state *dc, fields_sel sel, int build, void **from_lo,
+                           size_t *n_lo, void **from_hi, size_t *n_hi)
 {
     fields_registry *r = dc->reg;
     const int wrap = dc->per.wrap_slab, P = dc->nranks;
@@ -306,6 +320,21 @@ static sph_status exchange(decomp_state *dc, fields_sel sel, void **from_lo, siz
     free(bh);
     *n_lo = rb ? got_lo / rb : 0;
     *n_hi = rb ? got_hi / rb : 0;
+    if (st == SPH_OK) {
+        const size_t sent = (above >= 0 ? nh : 0) + (below >= 0 ? nl : 0);
+        int64_t *t = dc->traffic;
+        t[build ? DECOMP_TR_HALO_BUILDS : DECOMP_TR_REFRESHES]++;
+        if (build) {
+            t[DECOMP_TR_HALO_SENT] += (int64_t)sent;
+            t[DECOMP_TR_HALO_RECV] += (int64_t)(*n_lo + *n_hi);
+            t[DECOMP_TR_OWNED] += (int64_t)r->n;
+            t[DECOMP_TR_LAYERS] += dc->layer_hi - dc->layer_lo;
+        }
+        t[build ? DECOMP_TR_HALO_BYTES_SENT : DECOMP_TR_REFRESH_BYTES_SENT] += (int64_t)(sent * rb);
+        t[build ? DECOMP_TR_HALO_BYTES_RECV : DECOMP_TR_REFRESH_BYTES_RECV] +=
+            (int64_t)(got_lo + got_hi);
+        t[DECOMP_TR_MESSAGES] += (above >= 0 && nh > 0) + (below >= 0 && nl > 0);
+    }
     return comm_agree(st, dc->err);
 }
 
@@ -355,7 +384,7 @@ sph_status decomp_halo_build(decomp_state *dc)
     void *lo, *hi;
     size_t nlo, nhi;
     const fields_sel halo = {FIELD_HALO, 0, NULL, 0};
-    sph_status st = exchange(dc, halo, &lo, &nlo, &hi, &nhi);
+    sph_status st = exchange(dc, halo, 1, &lo, &nlo, &hi, &nhi);
     if (st == SPH_OK) {
         fields_registry *r = dc->reg;
         size_t own = r->n;
@@ -410,7 +439,7 @@ sph_status decomp_halo_refresh(decomp_state *dc, const int *fields, int nfields)
     void *lo, *hi;
     size_t nlo, nhi;
     const fields_sel sel = {0, 0, fields, nfields};
-    sph_status st = exchange(dc, sel, &lo, &nlo, &hi, &nhi);
+    sph_status st = exchange(dc, sel, 0, &lo, &nlo, &hi, &nhi);
     if (st == SPH_OK && (nlo != dc->halo_lo || nhi != dc->halo_hi))
         st = err_set(dc->err, SPH_ERR_RUNTIME, "halo refresh: %zu/%zu particles arrived, "
                      "%zu/%zu expected", nlo, nhi, dc->halo_lo, dc->halo_hi);

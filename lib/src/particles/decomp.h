@@ -27,6 +27,23 @@
 extern "C" {
 #endif
 
+/* What the exchanges moved since init, on this rank (diagnostics for --timings and the
+ * scaling model; never read by the step, so they change no result). A record is one
+ * particle's selected fields; messages count the non-empty sends. */
+enum { DECOMP_TR_HALO_BUILDS = 0, /* halo builds (one per rate evaluation) */
+       DECOMP_TR_HALO_SENT, DECOMP_TR_HALO_RECV,        /* records, halo builds */
+       DECOMP_TR_HALO_BYTES_SENT, DECOMP_TR_HALO_BYTES_RECV,
+       DECOMP_TR_REFRESHES,                              /* halo refreshes */
+       DECOMP_TR_REFRESH_BYTES_SENT, DECOMP_TR_REFRESH_BYTES_RECV,
+       DECOMP_TR_MIGRATIONS,                             /* migrations */
+       DECOMP_TR_MIGR_SENT, DECOMP_TR_MIGR_RECV,         /* records, migrations */
+       DECOMP_TR_MIGR_BYTES_SENT, DECOMP_TR_MIGR_BYTES_RECV,
+       DECOMP_TR_MESSAGES,                               /* point-to-point sends */
+       DECOMP_TR_OWNED,  /* owned particles summed over the halo builds */
+       DECOMP_TR_LAYERS, /* owned cell layers summed over the halo builds */
+       DECOMP_TR_COUNT };
+extern const char *const decomp_traffic_names[DECOMP_TR_COUNT];
+
 /* The decomposition's own state, and what it works on (bound once by decomp_bind). With
  * one rank: bounds [0, nlayers], no halo. */
 typedef struct decomp_state {
@@ -49,6 +66,7 @@ typedef struct decomp_state {
     periodic_state per;
     size_t *hmap;
     size_t hmap_cap;
+    int64_t traffic[DECOMP_TR_COUNT]; /* DECOMP_TR_*: what the exchanges moved */
 } decomp_state;
 
 /* Points the decomposition at the particles it distributes (before decomp_init). */
