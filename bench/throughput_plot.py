@@ -39,7 +39,7 @@ def roofline(rows, path):
     first = timed[0]
     peak, base, bw = (float(first[k]) for k in ("peak_gflops", "peak_gflops_baseline",
                                                  "triad_gbs"))
-    fig, ax = plt.subplots(figsize=(8.5, 6))
+    fig, ax = plt.subplots(figsize=(14, 6.5))
     ai = np.logspace(-2, 3, 200)
     ax.plot(ai, np.minimum(peak, ai * bw), "k-", lw=1.5,
             label="roof: %.1f GFLOP/s (FMA, -march=native), %.1f GB/s (triad)" % (peak, bw))
@@ -66,7 +66,7 @@ def roofline(rows, path):
     ax.set_ylabel("GFLOP/s per core (median)")
     ax.set_title("roofline of the pair passes (%s, one core; filled: force, open: density)"
                  % first["machine"])
-    ax.legend(fontsize=6.5, loc="lower right")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     ax.grid(True, which="both", alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
