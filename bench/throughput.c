@@ -733,7 +733,8 @@ int main(int argc, char **argv)
                  "force_pairs_per_step,density_pairs_per_s_per_core,force_pairs_per_s_per_core");
     for (int k = 0; k < SIM_T_COUNT; k++)
         fprintf(csv, ",t_%s_s", stage_names[k]);
-    fprintf(csv, ",t_other_s,foreign_load,bytes_per_particle,speedup_vs_1thread,hash_match,machine,nproc");
+    fprintf(csv, ",t_other_s,foreign_load,bytes_per_particle,speedup_vs_1thread,hash_match,"
+                 "machine,nproc");
     fprintf(csv, ",scheme,dim,clock_ghz,clock_ghz_cpuinfo,peak_gflops,triad_gbs,"
                  "flops_per_density_pair,flops_per_force_pair,density_gflops_per_core,"
                  "force_gflops_per_core,density_peak_fraction,force_peak_fraction,"

@@ -10,10 +10,10 @@
 static const fields_sel SORT_SEL = {FIELD_SORT, 0, NULL, 0};
 
 const char *const decomp_traffic_names[DECOMP_TR_COUNT] = {
-    "halo_builds",  "halo_sent",          "halo_recv",          "halo_bytes_sent",
-    "halo_bytes_recv", "refreshes",       "refresh_bytes_sent", "refresh_bytes_recv",
-    "migrations",   "migr_sent",          "migr_recv",          "migr_bytes_sent",
-    "migr_bytes_recv", "messages",        "owned",              "layers"};
+    "halo_builds", "halo_sent", "halo_recv", "halo_bytes_sent", "halo_bytes_recv",
+    "refreshes", "refresh_bytes_sent", "refresh_bytes_recv",
+    "migrations", "migr_sent", "migr_recv", "migr_bytes_sent", "migr_bytes_recv",
+    "messages", "owned", "layers"};
 
 void decomp_bind(decomp_state *dc, fields_registry *reg, cells_grid *grid, int f_pos, int dim,
                  const char *file, sph_error *err)
