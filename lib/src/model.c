@@ -21,6 +21,7 @@
 #include "measure/probes.h"
 #include "particles/build.h"
 #include "physics/neighbours.h"
+#include "scene/files.h"
 #include "schemes/scheme.h"
 
 /* The kernels of each use (density, pressure, viscosity, colour) and the support of the
@@ -116,6 +117,7 @@ static double scene_particle_estimate(const scene *sc, int layers, double *emitt
         if (t1 >= in->start)
             *emitted += across * (floor((t1 - in->start) * u / sp) + 1.0);
     }
+    n += scene_files_count(sc); /* fluid.files */
     return n + *emitted;
 }
 

@@ -31,6 +31,7 @@
 #include "measure/probes.h"
 #include "model.h"
 #include "particles/build.h"
+#include "particles/fromfile.h"
 #include "particles/initial.h"
 #include "schemes/scheme.h"
 #include "state.h"
@@ -150,11 +151,12 @@ static void set_options(sph_sim *sim, const sph_run_options *options)
              sim->out.opt.out_dir ? sim->out.opt.out_dir : "");
 }
 
-/* A fresh run's particles: blocks, walls, the emitters due at t = 0. */
+/* A fresh run's particles: blocks, files, walls, the emitters due at t = 0. */
 static sph_status build_start(sph_sim *sim)
 {
     sph_status st;
     if ((st = build_blocks(sim, sim->scheme->density_of_pressure)) != SPH_OK ||
+        (st = build_files(sim)) != SPH_OK || /* fluid.files: after the blocks */
         (st = initial_apply(sim, sim->scheme->density_of_pressure)) != SPH_OK ||
         (st = build_walls(sim)) != SPH_OK ||
         (st = build_emit(sim, 0.0)) != SPH_OK)

@@ -26,14 +26,14 @@ LAYERS = [
     (1, "geometry/"),           # shapes and meshes: pure functions, no state
     (2, "scene/"),
     (2, "io/files"), (2, "io/snapshot"), (2, "io/xdmf"), (2, "io/energy_log"), (2, "io/h5util"),
-    (2, "io/rundir"), (2, "io/digest"),
+    (2, "io/rundir"), (2, "io/digest"), (2, "io/particle_file"),
     (3, "state"),
     (4, "physics/"),            # neighbour passes over the state
     (5, "schemes/"),
     (6, "step/"),
     (7, "integrators/"),
     (2, "io/probe_log"),
-    (8, "particles/build"), (8, "particles/initial"), (8, "io/checkpoint"), (8, "measure/"),
+    (8, "particles/build"), (8, "particles/fromfile"), (8, "particles/initial"), (8, "io/checkpoint"), (8, "measure/"),
     (9, "model"),
     (10, "sim"),
 ]

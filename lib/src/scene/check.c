@@ -20,6 +20,7 @@
 #include <string.h>
 
 #include "scene/keys.h"
+#include "scene/files.h"
 #include "scene/shapes.h"
 
 /* A failure of a check across keys, named where key `path` was set (pp), or at line 1 of
@@ -158,6 +159,10 @@ static void derive_speeds(scene *s, const scene_priv *pv)
             vv += s->inlets[k].velocity[a] * s->inlets[k].velocity[a];
         vmax = sqrt(vv) > vmax ? sqrt(vv) : vmax;
     }
+    double ftop, fv; /* fluid.files: the highest and the fastest file particle */
+    scene_files_extent(s, &ftop, &fv);
+    hmax = ftop > hmax ? ftop : hmax;
+    vmax = fv > vmax ? fv : vmax;
     double vff = sqrt(2.0 * g * hmax);
     /* The speed check's reference adds what the scheduled forces can give over the run
      * (|a| times the part of their window before run.end_time): a pushed block is fast on
@@ -299,12 +304,13 @@ static sph_status check_fluid(const scene *s, const scene_priv *pv, sph_error *e
                              " (use a negative stop for never)", err)))
             return st;
     }
-    if (s->nblocks + s->nemitters + s->ninlets == 0) {
+    if (s->nblocks + s->nemitters + s->ninlets + s->nfiles == 0) {
         int sec = find_section("fluid");
         prov pp = {SRC_FILE, pv->section_line[sec] ? pv->section_line[sec] : 1};
         return fail_at(s, &pp, "fluid.blocks", err,
                        "the scene has no fluid: give at least one block (fluid.blocks), "
-                       "emitter (fluid.emitters) or inlet (boundary.inlets)");
+                       "emitter (fluid.emitters) or inlet (boundary.inlets), or a particle "
+                       "file (fluid.files)");
     }
     return SPH_OK;
 }
@@ -606,7 +612,8 @@ sph_status scene_finalize(scene *s, sph_error *err)
                             err)))
             return st;
     derive_lengths(s, pv);
-    if ((st = scene_shapes_finalize(s, err))) /* shapes: geometry.shapes, solids */
+    if ((st = scene_shapes_finalize(s, err)) || /* shapes: geometry.shapes, solids */
+        (st = scene_files_finalize(s, err)))     /* fluid.files: read and checked */
         return st;
     if ((st = check_obstacles_have_particles(s, pv, err)) || (st = check_probes(s, pv, err)))
         return st;

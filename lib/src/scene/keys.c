@@ -266,6 +266,43 @@ const list_def solid_list = {LIST_SOLIDS, "solid", solid_keys, NKEYS(solid_keys)
 _Static_assert(NKEYS(shape_keys) <= MAX_ITEM_KEYS && NKEYS(block_keys) <= MAX_ITEM_KEYS,
                "keys.h: MAX_ITEM_KEYS");
 
+/* fluid.files: particles read from a file (scene/files.c reads and checks them). */
+static const char *const file_format_names[] = {"auto", "sph", "hdf5", "csv", NULL};
+
+static const key_def file_keys[] = {
+    {.path = "path", .type = KT_STRING, .flags = KF_REQ,
+     .doc = "the file, relative to the scene file (the resolved scene holds it absolute)",
+     AT(scene_file, path)},
+    {.path = "format", .type = KT_ENUM, .def = "auto", .names = file_format_names,
+     .names_what = "particle file format",
+     .doc = "sph: a libsph snapshot (positions, velocities; masses, densities, internal "
+            "energies when present; its wall particles left out); hdf5: datasets position (N "
+            "x dim) and optional velocity (N x dim); csv: a header naming the columns x, y[, "
+            "z][, vx, vy[, vz]], one particle a line, '#' lines skipped; auto: csv for a "
+            "name ending in .csv, else sph for a sealed libsph snapshot, else hdf5",
+     AT(scene_file, format)},
+    {.path = "offset", .type = KT_VEC, ZERO_VEC, .unit = "m",
+     .doc = "added to every position of the file", AT(scene_file, offset)},
+    {.path = "velocity", .type = KT_VEC, ZERO_VEC, .unit = "m/s",
+     .doc = "velocity of the particles when the file has none, or with override_velocity",
+     AT(scene_file, velocity)},
+    {.path = "override_velocity", .type = KT_BOOL, .def = "false",
+     .doc = "use velocity instead of the file's velocities", AT(scene_file, override_velocity)},
+    {.path = "spacing_tolerance", .type = KT_DOUBLE, .def = "0.1", GE(0), .unit = "1",
+     .doc = "the file is refused when its particles' median nearest-neighbour distance "
+            "differs from fluid.spacing by more than this fraction (their mass and h follow "
+            "fluid.spacing); 0 = no check",
+     AT(scene_file, spacing_tolerance)},
+    {.path = "digest", .type = KT_STRING, .flags = KF_DERIVED, .def = "\"\"",
+     .def_doc = "\"\" (derived)",
+     .doc = "XXH3-64 of the file's bytes, 16 hex digits: derived when the file is read; "
+            "when given the file must have it (a restart refuses a changed file)",
+     AT(scene_file, digest)},
+};
+
+const list_def file_list = {LIST_FILES, "file", file_keys, NKEYS(file_keys),
+                            offsetof(scene, files), offsetof(scene, nfiles), sizeof(scene_file)};
+
 /* The order here is the order of the dump and of the README. */
 const section_def sections[] = {
     {"scene", "identity and dimension"},
@@ -352,6 +389,10 @@ const key_def top_keys[] = {
     {.path = "fluid.emitters", .type = KT_LIST, .list = &emitter_list,
      .doc = "sources adding particles over time, each {lo, hi, spacing, velocity, rate, "
             "start, stop}"},
+    {.path = "fluid.files", .type = KT_LIST, .list = &file_list,
+     .doc = "particles read from files at the start, each {path, format, offset, velocity, "
+            "override_velocity, spacing_tolerance, digest}; in the file's order, after the "
+            "blocks"},
 
     /* the analytic initial velocity field */
     {.path = "fluid.initial_velocity", .type = KT_ENUM, .def = "none",

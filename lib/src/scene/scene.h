@@ -171,6 +171,19 @@ typedef struct scene_solid {
     int shape_index;    /* not a key */
 } scene_solid;
 
+/* fluid.files: particles read from a file (scene/files.c reads and checks them). */
+enum { SCENE_FILE_AUTO = 0, SCENE_FILE_SPH, SCENE_FILE_HDF5, SCENE_FILE_CSV }; /* io_pfile_format */
+
+typedef struct scene_file {
+    char path[512];        /* relative to the scene file; absolute after finalize */
+    int format;            /* SCENE_FILE_* */
+    double offset[3];      /* m, added to the file's positions */
+    double velocity[3];    /* m/s: when the file has none, or with override_velocity */
+    int override_velocity; /* 1: velocity replaces the file's */
+    double spacing_tolerance; /* refuse a median nearest-neighbour distance this far from fluid.spacing */
+    char digest[24];       /* XXH3-64 of the file, 16 hex digits (derived, or checked when given) */
+} scene_file;
+
 typedef struct scene {
     /* identity */
     char name[128];  /* scene.name: output file stem; [A-Za-z0-9_-] only */
@@ -289,6 +302,11 @@ typedef struct scene {
     int initial_velocity;     /* fluid.initial_velocity: SCENE_INITIAL_* */
     double initial_amplitude; /* fluid.initial_amplitude U, m/s */
     double laminar_nu;        /* scheme.laminar_viscosity: Morris' viscosity nu, m^2/s */
+
+    /* fluid.files (scene/files.c) */
+    int nfiles;
+    scene_file files[SCENE_MAX_ITEMS];
+    struct io_pfile *file_data; /* not a key: the particles read, one per item (owned), NULL = none */
 
     void *priv; /* parser-private: per-key provenance for scene_dump (owned) */
 } scene;
