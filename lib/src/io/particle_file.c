@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
 
 #include <hdf5.h>
 
@@ -45,6 +46,15 @@ void io_pfile_where(const io_pfile *p, const char *path, size_t i, char *out, si
 /* The file's digest and size (streamed: the file is never held whole for it). */
 static sph_status file_digest(const char *path, const char *name, uint64_t *digest, sph_error *err)
 {
+    /* A regular file only: a FIFO or a device could block the open or never end. */
+    struct stat sb;
+    if (stat(path, &sb) != 0)
+        return err_set(err, SPH_ERR_INPUT, "%s: cannot open (%s)", name, strerror(errno));
+    if (!S_ISREG(sb.st_mode))
+        return err_set(err, SPH_ERR_INPUT, "%s: not a regular file", name);
+    if ((uint64_t)sb.st_size > IO_PFILE_MAX_BYTES)
+        return err_set(err, SPH_ERR_INPUT, "%s: %" PRIu64 " bytes, above the limit of a particle "
+                       "file (%" PRIu64 ")", name, (uint64_t)sb.st_size, IO_PFILE_MAX_BYTES);
     FILE *f = fopen(path, "rb");
     if (!f)
         return err_set(err, SPH_ERR_INPUT, "%s: cannot open (%s)", name, strerror(errno));
