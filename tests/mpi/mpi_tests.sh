@@ -142,6 +142,35 @@ Y
     same_h5 full/taylor_green_2d_000040.h5 r1/taylor_green_2d_000040.h5
     echo "periodic restart: 2 ranks -> 3 ranks and -> 1 rank continue bit-identically"
     ;;
+equivalence_files)
+    # fluid.files: a CSV region (a jittered lattice with a velocity field) next to a block,
+    # dynamic walls, the continuity density; every rank reads the file and keeps its own.
+    /usr/bin/python3 - <<'PY' || fail "writing the particle file"
+import math
+rows = ["x,y,vx,vy"]
+for j in range(14):
+    for i in range(12):
+        k = j * 12 + i
+        x = 0.3 + (i + 0.5) * 0.02 + 0.0008 * math.sin(1.7 * k)
+        y = (j + 0.5) * 0.02 + 0.0008 * math.cos(2.3 * k)
+        rows.append("%.17g,%.17g,%.17g,%.17g" % (x, y, 0.3 * math.sin(x * 9), -0.1 * y))
+open("pts.csv", "w").write("\n".join(rows) + "\n")
+PY
+    cat > files2d.yaml <<'Y'
+scene: {name: files2d, dimension: 2}
+domain: {lo: [0, 0], hi: [0.8, 0.5]}
+fluid:
+  spacing: 0.02
+  rest_density: 1000
+  blocks: [{lo: [0, 0], hi: [0.2, 0.3]}]
+  files: [{path: pts.csv}]
+scheme: {name: wcsph, sound_speed: 20, density: continuity}
+boundary: {particles: dynamic}
+integrator: {name: leapfrog, dt: 2.0e-4}
+run: {end_time: 1}
+Y
+    equivalence files files2d.yaml 300 --set decomposition.axis=x --set decomposition.balance_interval=9
+    ;;
 equivalence_wcsph_dynamic_rk4)
     # Dynamic walls, summed density and a multi-stage integrator, in 3D with an obstacle.
     cat > column3d.yaml <<'Y'
