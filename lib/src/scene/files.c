@@ -106,7 +106,10 @@ static void point_fault(const scene *s, const double *x, char *out, size_t cap)
 /* ------------------------------------------------------------------------------------ */
 /* The median nearest-neighbour distance: points binned in cells of size R (sorted by
  * cell), each point's nearest within R among its cell and the adjacent ones; a point with
- * none within R counts as R. */
+ * none within R counts as R. Over a fixed sample of at most NN_SAMPLE rows (every
+ * n / NN_SAMPLE-th in the file's order) against all points: the median of the sample
+ * estimates the whole file's, at a cost the sort of the cells dominates. */
+#define NN_SAMPLE 4096
 
 typedef struct nn_cell {
     int64_t c[3];
@@ -152,11 +155,15 @@ static size_t lower_bound(const nn_cell *e, size_t n, const int64_t *c)
 static int median_nn(const scene *s, const io_pfile *p, double R, double *median)
 {
     const int dim = s->dim;
+    const size_t stride = p->n > NN_SAMPLE ? p->n / NN_SAMPLE : 1;
+    const size_t ns = (p->n + stride - 1) / stride;
     nn_cell *e = malloc(p->n * sizeof *e);
-    double *d = malloc(p->n * sizeof *d);
-    if (!e || !d) {
+    double *d = malloc(ns * sizeof *d);
+    size_t *slot = malloc(p->n * sizeof *slot); /* row -> its place in the sorted cells */
+    if (!e || !d || !slot) {
         free(e);
         free(d);
+        free(slot);
         return 0;
     }
     for (size_t i = 0; i < p->n; i++) {
@@ -166,8 +173,10 @@ static int median_nn(const scene *s, const io_pfile *p, double R, double *median
                                 : 0;
     }
     qsort(e, p->n, sizeof *e, cmp_nn);
-    for (size_t q = 0; q < p->n; q++) {
-        const size_t i = e[q].i;
+    for (size_t q = 0; q < p->n; q++)
+        slot[e[q].i] = q;
+    for (size_t t = 0; t < ns; t++) {
+        const size_t i = t * stride, q = slot[i];
         const double *xi = p->x + i * (size_t)dim;
         double best = R * R;
         for (int dz = (dim == 3 ? -1 : 0); dz <= (dim == 3 ? 1 : 0); dz++)
@@ -186,12 +195,13 @@ static int median_nn(const scene *s, const io_pfile *p, double R, double *median
                             best = r2;
                     }
                 }
-        d[q] = sqrt(best);
+        d[t] = sqrt(best);
     }
-    qsort(d, p->n, sizeof *d, cmp_double);
-    *median = p->n % 2 ? d[p->n / 2] : 0.5 * (d[p->n / 2 - 1] + d[p->n / 2]);
+    qsort(d, ns, sizeof *d, cmp_double);
+    *median = ns % 2 ? d[ns / 2] : 0.5 * (d[ns / 2 - 1] + d[ns / 2]);
     free(e);
     free(d);
+    free(slot);
     return 1;
 }
 
