@@ -16,7 +16,7 @@ if(SPH_HAVE_MPI)
   set_tests_properties(mpi.without_mpi_suite PROPERTIES FIXTURES_REQUIRED nompi TIMEOUT 1200 LABELS mpi)
   foreach(case equivalence_2d equivalence_3d equivalence_bounded equivalence_rk4_emitter equivalence_open
                equivalence_adaptive_leapfrog equivalence_wcsph equivalence_wcsph_dynamic_rk4
-               equivalence_shapes_2d equivalence_stl_3d equivalence_periodic probes halo migration
+               equivalence_shapes_2d equivalence_stl_3d equivalence_periodic equivalence_shifting probes halo migration
                balance restart failure parallel_snapshot verify disk_full)
     set(extra "")
     if(case MATCHES "^equivalence")

@@ -30,8 +30,12 @@ one, every decay rate over the run between 0.9 and 4 times it (the scheme's own 
 adds to the viscous one once the lattice disorders: docs/RESULTS.md), and the finest run's
 velocity L2 error below the coarsest's.
 
+--set KEY=VALUE (repeatable) passes a scene key to every run (a variant, e.g.
+scheme.shifting=sun2017); --name NAME names the output files in place of taylor_green.
+
 usage: taylor_green.py [--sph PATH] [--out DIR] [--quick] [--resolutions 25,50,100]
                        [--end-time T] [--threads 1] [--keep] [--check]
+                       [--set KEY=VALUE ...] [--name NAME]
 """
 import argparse
 import csv
@@ -80,6 +84,8 @@ def run_one(args, n, out):
            "--set", "fluid.spacing=%r" % sp, "--set", "integrator.dt=%r" % (DT50 * 50.0 / n),
            "--set", "run.end_time=%r" % args.end_time,
            "--set", "output.interval=%r" % (args.end_time / 10.0)]
+    for kv in args.set:
+        cmd += ["--set", kv]
     env = dict(os.environ, OMP_NUM_THREADS=str(args.threads))
     t0 = time.time()
     pr = subprocess.run(cmd, env=env, capture_output=True, text=True)
@@ -120,6 +126,10 @@ def main():
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--keep", action="store_true")
     ap.add_argument("--check", action="store_true")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="a scene key for every run (repeatable), e.g. scheme.shifting=sun2017")
+    ap.add_argument("--name", default="taylor_green",
+                    help="stem of the output files (NAME_summary.csv, NAME_history.csv, NAME.png)")
     args = ap.parse_args()
     res = args.resolutions or ("20,30,40" if args.quick else "25,50,100")
     if args.end_time is None:
@@ -158,8 +168,8 @@ def main():
         elif row[4] == "":
             row = (row[0], row[1], row[2], row[3], "true")
         fixed.append(row)
-    write_summary(out / "taylor_green_summary.csv", fixed)
-    with open(out / "taylor_green_history.csv", "w", newline="") as f:
+    write_summary(out / (args.name + "_summary.csv"), fixed)
+    with open(out / (args.name + "_history.csv"), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["N", "t", "ke_over_ke0", "exact"])
         for r in rs:
@@ -183,7 +193,7 @@ def main():
     ax[1].set_ylabel("L2 error / U e^(-bt) at t = %.3g s" % rs[-1]["t_last"])
     ax[1].legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(out / "taylor_green.png", dpi=110)
+    fig.savefig(out / (args.name + ".png"), dpi=110)
 
     for r in rs:
         print("N = %3d: %5d particles, %5d steps, %6.1f s; KE decay rate %.4g /s (exact %.4g, "

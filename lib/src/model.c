@@ -311,6 +311,14 @@ sph_status model_register_fields(sph_sim *sim)
     if (ok && sim->model.adami && sc->use_viscosity && sc->laminar_nu > 0.0)
         ok = add_field(sim, &sim->f.vwall, "wall_velocity", "m/s", FIELD_F64, dim,
                        FIELD_SORT | FIELD_HALO);
+    /* the renormalised density gradient (halo: the pair term reads both) and the shift */
+    if (ok && sim->model.continuity && sc->diffusion == DIFFUSION_ANTUONO && sc->delta > 0.0)
+        ok = add_field(sim, &sim->f.rho_grad, "density_gradient", "kg/m^4", FIELD_F64, dim,
+                       FIELD_HALO);
+    if (ok && sc->shifting != SHIFTING_NONE)
+        ok = add_field(sim, &sim->f.shift, "shift", "m", FIELD_F64, dim, 0) &&
+             add_field(sim, &sim->f.shift_normal, "shift_normal", "1", FIELD_F64, dim, 0) &&
+             add_field(sim, &sim->f.shift_lambda, "shift_lambda", "1", FIELD_F64, 1, FIELD_HALO);
     if (ok && sim->model.xsph)
         ok = add_field(sim, &sim->f.xsph, "xsph_sum", "m/s", FIELD_F64, dim, FIELD_SORT);
     if (ok && sim->model.surface) {

@@ -66,6 +66,9 @@ typedef struct particle_fields {
     int solid;     /* wall particles: 0 = the container's walls, k = boundary.obstacles k-1,
                       nobstacles + 1 + s = boundary.solids s */
     int vwall;     /* Adami walls under the laminar viscosity: the no-slip wall velocity */
+    /* the wcsph renormalisation pass: the renormalised density gradient (scheme.diffusion
+     * antuono) and the shift of the step (scheme.shifting), both per rate evaluation */
+    int rho_grad, shift, shift_normal, shift_lambda;
 } particle_fields;
 
 /* What the scene runs, chosen once at init. */

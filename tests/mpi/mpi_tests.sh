@@ -108,6 +108,17 @@ equivalence_wcsph)
     equivalence wcsph "$scenes/dam_break_2d_wcsph.yaml" 200 --set decomposition.axis=x \
         --set decomposition.balance_interval=7
     ;;
+equivalence_shifting)
+    # The renormalisation pass (a halo refresh of the density gradient), the Antuono
+    # diffusion and the particle shifting with its global top speed: the dam break with a
+    # free surface and Adami walls, and the periodic Taylor-Green vortex.
+    in_dir() { mkdir -p "$1" && (cd "$1" && shift && "$@") || exit 1; }
+    in_dir dam equivalence shifting_dam "$scenes/dam_break_2d_wcsph.yaml" 150 \
+        --set decomposition.axis=x --set decomposition.balance_interval=7 \
+        --set fluid.spacing=0.00286 --set scheme.diffusion=antuono --set scheme.shifting=sun2017
+    in_dir tg equivalence shifting_tg "$scenes/taylor_green_2d.yaml" 100 \
+        --set scheme.diffusion=antuono --set scheme.shifting=sun2017
+    ;;
 equivalence_periodic)
     # Periodic boundaries (and their restart across rank counts): the slab axis periodic (the last rank's halo wraps to the first,
     # two ranks are each other's neighbours on both sides), a periodic axis across the slabs

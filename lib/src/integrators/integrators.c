@@ -3,6 +3,7 @@
 #include "integrators/integrator.h"
 
 #include "integrators/cfl.h"
+#include "schemes/scheme.h"
 #include "step/rates.h"
 
 extern const integrator_ops integrator_euler, integrator_modified_euler, integrator_midpoint,
@@ -31,5 +32,8 @@ sph_status integrator_step(sph_sim *sim)
     const double left = sim->sc.t_end - sim->clock.time;
     if (left > SIM_TIME_TOL * sim->clock.dt && sim->clock.dt > left)
         sim->clock.dt = left;
-    return sim->integ->step(sim, sim->clock.dt);
+    st = sim->integ->step(sim, sim->clock.dt);
+    if (st == SPH_OK && sim->scheme->shift) /* the scheme's position correction, if any */
+        sim->scheme->shift(sim, sim->clock.dt);
+    return st;
 }

@@ -575,6 +575,18 @@ static sph_status check_periodic(scene *s, const scene_priv *pv, sph_error *err)
     return SPH_OK;
 }
 
+/* The density diffusion and the particle shifting are the wcsph scheme's. */
+static sph_status check_diffusion_shifting(const scene *s, sph_error *err)
+{
+    if (s->scheme == SCHEME_WCSPH)
+        return SPH_OK;
+    if (s->diffusion != DIFFUSION_MOLTENI)
+        return scene_fail_key(s, "scheme.diffusion", err, "needs scheme.name: wcsph");
+    if (s->shifting != SHIFTING_NONE)
+        return scene_fail_key(s, "scheme.shifting", err, "needs scheme.name: wcsph");
+    return SPH_OK;
+}
+
 sph_status scene_finalize(scene *s, sph_error *err)
 {
     scene_priv *pv = s->priv;
@@ -611,7 +623,8 @@ sph_status scene_finalize(scene *s, sph_error *err)
     if ((st = check_obstacles_have_particles(s, pv, err)) || (st = check_probes(s, pv, err)))
         return st;
     derive_speeds(s, pv);
-    if ((st = check_periodic(s, pv, err)) || (st = check_open(s, pv, err)))
+    if ((st = check_periodic(s, pv, err)) || (st = check_open(s, pv, err)) ||
+        (st = check_diffusion_shifting(s, err)))
         return st;
     derive_checks(s, pv);
     s->alpha_clamp_tol = 1e-9;

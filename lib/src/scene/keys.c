@@ -37,6 +37,10 @@ static const char *const wallp_names[] = {"none", "dynamic", "adami", NULL};
 static const char *const field_names[] = {
     "position", "velocity", "density", "pressure", "mass", "id", "alpha", "internal_energy",
     "colour", "normal", "surface", "acceleration", "neighbours", "boundary", NULL};
+static const char *const diffusion_names[] = {"molteni", "antuono", NULL};
+static const char *const shifting_names[] = {"none", "sun2017", NULL};
+_Static_assert(sizeof diffusion_names / sizeof diffusion_names[0] == DIFFUSION_COUNT + 1, "diff");
+_Static_assert(sizeof shifting_names / sizeof shifting_names[0] == SHIFTING_COUNT + 1, "shift");
 _Static_assert(sizeof scheme_names / sizeof scheme_names[0] == SCHEME_COUNT + 1, "schemes");
 _Static_assert(sizeof density_names / sizeof density_names[0] == DENSITY_COUNT + 1, "density");
 _Static_assert(sizeof wallp_names / sizeof wallp_names[0] == WALLP_COUNT + 1, "walls");
@@ -441,6 +445,26 @@ const key_def top_keys[] = {
             "the artificial viscosity (a shear flow needs it: the artificial one acts on "
             "approaching pairs only); the step must stay below 0.125 h^2 / nu; 0 = off",
      AT(scene, laminar_nu)},
+    {.path = "scheme.diffusion", .type = KT_ENUM, .def = "molteni", .names = diffusion_names,
+     .names_what = "density diffusion",
+     .doc = "wcsph, continuity: the delta-SPH term (scheme.delta); molteni = Molteni & "
+            "Colagrossi 2009 with the hydrostatic part removed; antuono = Antuono et al. 2010, "
+            "the renormalised density gradient's linear part removed (one more neighbour pass)",
+     AT(scene, diffusion)},
+    {.path = "scheme.shifting", .type = KT_ENUM, .def = "none", .names = shifting_names,
+     .names_what = "particle shifting",
+     .doc = "wcsph: sun2017 = delta+ particle shifting after each step (Sun et al. 2017), its "
+            "normal part removed near a free surface (the renormalisation matrix's smallest "
+            "eigenvalue below 0.9); velocity and density not corrected; none = off",
+     AT(scene, shifting)},
+    {.path = "scheme.shifting_coefficient", .type = KT_DOUBLE, .def = "1", GT(0), LE(10),
+     .unit = "1",
+     .doc = "wcsph, shifting: C of dr = -C 4 h U_max dt sum (1 + 0.2 (W/W(dx))^4) grad W V_j "
+            "(1 = Sun's CFL Ma (2h)^2)",
+     AT(scene, shift_coefficient)},
+    {.path = "scheme.shifting_max", .type = KT_DOUBLE, .def = "0.1", GT(0), LE(0.5),
+     .unit = "1", .doc = "wcsph, shifting: the largest shift of one step, a fraction of h",
+     AT(scene, shift_max)},
 
     {.path = "boundary.particles", .type = KT_ENUM, .def = "none", .names = wallp_names,
      .names_what = "boundary particle method",

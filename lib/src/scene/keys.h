@@ -83,7 +83,7 @@ typedef struct section_def {
 enum { LIST_PLANES, LIST_BLOCKS, LIST_EMITTERS, LIST_FORCES, LIST_OBSTACLES, LIST_INLETS,
        LIST_OUTLETS, LIST_PROBES, LIST_SHAPES, LIST_SOLIDS, N_LISTS };
 #define MAX_ITEM_KEYS 16
-#define N_TOP 75
+#define N_TOP 79
 #define N_SECTIONS 16
 
 /* Keys grouped by section in the order of sections[], the order of the dump and README. */

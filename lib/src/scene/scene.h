@@ -41,6 +41,18 @@ typedef enum scene_density {
     DENSITY_COUNT
 } scene_density;
 
+/* density diffusion and particle shifting (scheme.diffusion, scheme.shifting: wcsph) */
+typedef enum scene_diffusion {
+    DIFFUSION_MOLTENI = 0, /* "molteni": Molteni & Colagrossi 2009, hydrostatic part removed */
+    DIFFUSION_ANTUONO,     /* "antuono": Antuono et al. 2010, renormalised density gradient */
+    DIFFUSION_COUNT
+} scene_diffusion;
+typedef enum scene_shifting {
+    SHIFTING_NONE = 0, /* "none" */
+    SHIFTING_SUN2017,  /* "sun2017": delta+ shifting (Sun et al. 2017), free surface kept */
+    SHIFTING_COUNT
+} scene_shifting;
+
 typedef enum scene_wall_particles {
     WALLP_NONE = 0, /* "none": geometric collisions only */
     WALLP_DYNAMIC,  /* "dynamic": fixed particles with the fluid's density equation (Crespo 2007) */
@@ -289,6 +301,11 @@ typedef struct scene {
     int initial_velocity;     /* fluid.initial_velocity: SCENE_INITIAL_* */
     double initial_amplitude; /* fluid.initial_amplitude U, m/s */
     double laminar_nu;        /* scheme.laminar_viscosity: Morris' viscosity nu, m^2/s */
+    /* density diffusion and particle shifting (wcsph) */
+    scene_diffusion diffusion; /* scheme.diffusion */
+    scene_shifting shifting;   /* scheme.shifting */
+    double shift_coefficient;  /* scheme.shifting_coefficient */
+    double shift_max;          /* scheme.shifting_max, fraction of h */
 
     void *priv; /* parser-private: per-key provenance for scene_dump (owned) */
 } scene;

@@ -69,6 +69,10 @@ struct scheme_ops {
     /* The force of the fluid on each wall particle of this rank's cells (f: dim per local
      * particle, zero for fluid ones); NULL: the scheme has no wall particles. */
     void (*wall_forces)(sph_sim *sim, double *f);
+    /* ---- after the integrator's step dt (integrators/integrators.c): a position
+     * correction (particle shifting) from what the step's last rate evaluation left;
+     * NULL: none. */
+    void (*shift)(sph_sim *sim, double dt);
 };
 
 /* The scheme of scene id, or NULL. */

@@ -16,6 +16,8 @@
 #include "physics/pairs.h"
 #include "schemes/scheme.h"
 #include "schemes/wcsph_pairs.h"
+#include "schemes/wcsph_renorm.h"
+#include "schemes/wcsph_renorm_pairs.h"
 
 typedef struct wcsph_data {
     double tait_b; /* B = c0^2 rho0 / gamma, Pa */
@@ -34,6 +36,7 @@ typedef struct wcsph_force_ctx {
     int use_visc, use_xsph, use_e, use_surf, cont, dyn_walls, wend, have_mask;
     double lam_nu; /* scheme.laminar_viscosity */
     int use_lam;
+    const double *rgrad; /* scheme.diffusion antuono: the renormalised density gradient */
 } wcsph_force_ctx;
 
 typedef struct wcsph_wall_ctx {
@@ -82,6 +85,10 @@ static sph_status wcsph_check_scene(const scene *sc, sph_error *err)
     if (!(sc->sound_speed > 0.0)) /* given, or derived from the expected top speed */
         return scene_fail_key(sc, "scheme.sound_speed", err,
                               "cannot be derived (no gravity and no initial velocity): give c_0");
+    if (sc->diffusion == DIFFUSION_ANTUONO && sc->density != DENSITY_CONTINUITY)
+        return scene_fail_key(sc, "scheme.diffusion", err,
+                              "antuono needs scheme.density: continuity (the diffusion acts on "
+                              "the integrated density)");
     if (sc->laminar_nu > 0.0 && sc->use_viscosity) {
         const double lim = 0.125 * sc->h * sc->h / sc->laminar_nu;
         if (sc->use_internal_energy)
@@ -210,6 +217,9 @@ static void wcsph_forces(sph_sim *sim)
     c.have_mask = sim->mask_valid && md->kd.support2 == c.s2;
     c.lam_nu = sim->sc.laminar_nu;
     c.use_lam = sim->sc.use_viscosity && sim->sc.laminar_nu > 0.0;
+    /* the renormalisation pass first (scheme.diffusion antuono, scheme.shifting) */
+    wcsph_renorm(sim);
+    c.rgrad = cont && sim->f.rho_grad >= 0 ? fields_data(r, sim->f.rho_grad) : NULL;
     const size_t lo = sim->dc.cell_lo, hi = sim->dc.cell_hi;
     sim->pass_failed |= sim->sc.dim == 2 ? wcsph_forces_loop_2d(&sim->grid, lo, hi, r->n, &c)
                                          : wcsph_forces_loop_3d(&sim->grid, lo, hi, r->n, &c);
@@ -260,4 +270,5 @@ const scheme_ops scheme_wcsph = {
     .continuity_kick = wcsph_continuity_kick,
     .cfl = wcsph_cfl,
     .wall_forces = wcsph_wall_forces, /* wcsph_solid.c */
+    .shift = wcsph_shift,             /* wcsph_renorm.c */
 };

@@ -30,6 +30,7 @@ static void NB(wcsph_forces_cell)(const wcsph_force_ctx *ctx, const nbr_cell *ce
     const int use_surf = ctx->use_surf, cont = ctx->cont, dyn_walls = ctx->dyn_walls;
     const int wend = ctx->wend, use_lam = ctx->use_lam;
     const double lam_nu = ctx->lam_nu, *SPH_RESTRICT vwall = ctx->vwall;
+    const double *SPH_RESTRICT rgrad = ctx->rgrad;
     double fe[DIM], fneg[DIM];
     for (int q = 0; q < DIM; q++) {
         fe[q] = ctx->fext[q];
@@ -80,10 +81,18 @@ static void NB(wcsph_forces_cell)(const wcsph_force_ctx *ctx, const nbr_cell *ce
                 /* diffusion between fluid particles only: a wall's density is not the
                  * fluid's to smooth */
                 if (dhc > 0.0 && !wi && !(wall && wall[j])) {
-                    double gdx = 0.0; /* g . (x_j - x_i) */
-                    for (int a = 0; a < DIM; a++)
-                        gdx -= fe[a] * dx[a];
-                    dr += phys_delta_diffusion(dhc, vol[j], rhoi, rho[j], hyd * gdx, dwr);
+                    if (rgrad) { /* Antuono et al. 2010: the renormalised gradients */
+                        double gs = 0.0; /* (<grad rho>_i + <grad rho>_j) . (x_i - x_j) */
+                        for (int a = 0; a < DIM; a++)
+                            gs += (rgrad[(size_t)i * DIM + a] + rgrad[(size_t)j * DIM + a]) *
+                                  dx[a];
+                        dr += phys_antuono_diffusion(dhc, vol[j], rhoi, rho[j], gs, dwr);
+                    } else {
+                        double gdx = 0.0; /* g . (x_j - x_i) */
+                        for (int a = 0; a < DIM; a++)
+                            gdx -= fe[a] * dx[a];
+                        dr += phys_delta_diffusion(dhc, vol[j], rhoi, rho[j], hyd * gdx, dwr);
+                    }
                 }
             }
             if (wi)
