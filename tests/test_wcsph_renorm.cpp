@@ -329,6 +329,44 @@ TEST(WcsphRenorm, AntuonoDiffusionConservesVolumeWeightedDensity)
     EXPECT_LT(std::fabs(sum), 1e-12 * mag);
 }
 
+// The Taylor-Green vortex at N = 20 to t = 0.3 s (the shipped scene's set-up): with the
+// shifting its kinetic energy follows the exact decay exp(-16 pi^2 nu t), without it the
+// lattice disorders after about 0.12 s and the energy falls well below it.
+double taylor_green_energy_ratio(const std::string &scheme_extra)
+{
+    std::ostringstream s;
+    s << "scene: {name: tg, dimension: 2}\n"
+      << "domain: {lo: [0, 0], hi: [1, 1], periodic: [x, y]}\n"
+      << "fluid:\n  spacing: 0.05\n  rest_density: 1000\n  initial_velocity: taylor_green\n"
+      << "  initial_amplitude: 1.0\n  blocks: [{lo: [0, 0], hi: [1, 1]}]\n"
+      << "physics: {gravity: [0, 0]}\n"
+      << "scheme: {name: wcsph, sound_speed: 10, laminar_viscosity: 0.01, "
+         "artificial_viscosity: 0, delta: 0.1" << scheme_extra << "}\n"
+      << "kernel: {h_factor: 1.5}\n"
+      << "integrator: {name: euler, dt: 1.25e-3}\nrun: {end_time: 0.3}\n";
+    Sim a;
+    EXPECT_EQ(a.start(s.str()), SPH_OK) << sph_sim_error(a.sim);
+    auto energy = [&]() {
+        const double *v = a.field<double>(a.sim->f.vel), *m = a.field<double>(a.sim->f.mass);
+        double e = 0.0;
+        for (size_t i = 0; i < a.sim->reg.n; i++)
+            e += 0.5 * m[i] * (v[2 * i] * v[2 * i] + v[2 * i + 1] * v[2 * i + 1]);
+        return e;
+    };
+    const double e0 = energy();
+    EXPECT_EQ(a.run_to_end(), SPH_OK) << sph_sim_error(a.sim);
+    const double t = a.sim->clock.time;
+    return energy() / e0 / std::exp(-16.0 * M_PI * M_PI * 0.01 * t);
+}
+
+TEST(WcsphShifting, TaylorGreenFollowsTheViscousDecay)
+{
+    const double with = taylor_green_energy_ratio(", shifting: sun2017, shifting_coefficient: 3");
+    const double without = taylor_green_energy_ratio("");
+    EXPECT_NEAR(with, 1.0, 0.03) << "without " << without;
+    EXPECT_LT(without, 0.9);
+}
+
 TEST(WcsphShifting, RestartEqualsUninterruptedAndThreadsAgree)
 {
     // Nothing of the shift crosses a step: a restart continues bit for bit; 1 and 2 threads

@@ -66,7 +66,7 @@ typedef struct particle_fields {
     int solid;     /* wall particles: 0 = the container's walls, k = boundary.obstacles k-1,
                       nobstacles + 1 + s = boundary.solids s */
     int vwall;     /* Adami walls under the laminar viscosity: the no-slip wall velocity */
-    /* the wcsph renormalisation pass: the renormalised density gradient (scheme.diffusion
+    /* the renormalisation pass: the renormalised density gradient (scheme.diffusion
      * antuono) and the shift of the step (scheme.shifting), both per rate evaluation */
     int rho_grad, shift, shift_normal, shift_lambda;
 } particle_fields;
