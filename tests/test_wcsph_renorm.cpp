@@ -119,17 +119,18 @@ void check_pass_against_brute_force(int dim)
     for (size_t i = 0; i < n; i++) {
         if (wall[i])
             continue;
-        bool near = phys_shift_on_surface(lam[i]);
-        for (size_t j = 0; j < n; j++) {
+        const bool on = phys_shift_on_surface(lam[i]);
+        bool near = false;
+        for (size_t j = 0; j < n && !on; j++) {
             double r2 = 0.0;
             for (int c = 0; c < dim; c++)
                 r2 += (x[i * dim + c] - x[j * dim + c]) * (x[i * dim + c] - x[j * dim + c]);
             if (j != i && r2 < k.support2 && !wall[j] && phys_shift_on_surface(lam[j]))
                 near = true;
         }
-        band += near;
+        band += near || on;
         Sums &s = sums[i];
-        phys_shift_surface(dim, near, &nrm[i * dim], 1, s.s.data());
+        phys_shift_surface(dim, on, near, &nrm[i * dim], 1, s.s.data());
         double gs = 0.0, ss = 0.0;
         for (int q = 0; q < dim; q++) {
             gs += std::fabs(g[i * dim + q]);

@@ -79,7 +79,8 @@ static void NB(wcsph_renorm_cell)(const wcsph_renorm_ctx *ctx, const nbr_cell *c
 #include "physics/neighbour_loop.inc"
 
 /* The shift's free-surface treatment, after the halo refresh of lambda: a fluid particle on
- * the surface or with a fluid neighbour on it loses the normal part of its sum. */
+ * the surface is not shifted; one with a fluid neighbour on it loses the normal part of its
+ * sum. */
 static void NB(wcsph_shift_cell)(const wcsph_renorm_ctx *ctx, const nbr_cell *cell, nbr_buf *b)
 {
     const double *SPH_RESTRICT lam = ctx->lambda;
@@ -87,8 +88,9 @@ static void NB(wcsph_shift_cell)(const wcsph_renorm_ctx *ctx, const nbr_cell *ce
     for (uint32_t i = cell->first; i < cell->end; i++) {
         if (wall && wall[i])
             continue;
-        int near = phys_shift_on_surface(lam[i]);
-        if (!near) {
+        const int on = phys_shift_on_surface(lam[i]);
+        int near = 0;
+        if (!on) {
             const size_t n = NB(gather)(ctx->x, i, cell, ctx->s2, b);
             for (size_t q = 0; q < n && !near; q++) {
                 const uint32_t j = b->idx[q];
@@ -99,7 +101,7 @@ static void NB(wcsph_shift_cell)(const wcsph_renorm_ctx *ctx, const nbr_cell *ce
         double n2 = 0.0;
         for (int a = 0; a < DIM; a++)
             n2 += nv[a] * nv[a];
-        phys_shift_surface(DIM, near, nv, n2 > 0.0, ctx->shift + (size_t)i * DIM);
+        phys_shift_surface(DIM, on, near, nv, n2 > 0.0, ctx->shift + (size_t)i * DIM);
     }
 }
 

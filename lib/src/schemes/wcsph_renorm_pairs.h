@@ -138,15 +138,16 @@ static inline double phys_sun_shift_weight(double w_ratio)
 static inline int phys_shift_on_surface(double lambda) { return lambda < 0.55; }
 
 /* The shift's free-surface treatment (Sun et al. 2017, Lind et al. 2012): inside the fluid
- * the sum s is kept; on the surface and in the band under it (near: the particle or a
- * fluid neighbour within the support is on the surface) its component along the outward
- * normal n (|n| = 1) is removed, s - (s . n) n; a particle whose normal is undefined there
- * (|n| = 0: an isolated one) is not shifted. */
-static inline void phys_shift_surface(int dim, int near, const double *n, int have_n, double *s)
+ * the sum s is kept; in the band under the surface (near: a fluid neighbour within the
+ * support is on the surface) its component along the outward normal n (|n| = 1) is
+ * removed, s - (s . n) n; a particle on the surface itself (on: lambda below 0.55), or one
+ * in the band whose normal is undefined (|n| = 0), is not shifted. */
+static inline void phys_shift_surface(int dim, int on, int near, const double *n, int have_n,
+                                      double *s)
 {
-    if (!near)
+    if (!near && !on)
         return;
-    if (!have_n) {
+    if (on || !have_n) {
         for (int a = 0; a < dim; a++)
             s[a] = 0.0;
         return;
