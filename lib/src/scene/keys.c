@@ -453,9 +453,10 @@ const key_def top_keys[] = {
      AT(scene, diffusion)},
     {.path = "scheme.shifting", .type = KT_ENUM, .def = "none", .names = shifting_names,
      .names_what = "particle shifting",
-     .doc = "wcsph: sun2017 = delta+ particle shifting after each step (Sun et al. 2017), its "
-            "normal part removed near a free surface (the renormalisation matrix's smallest "
-            "eigenvalue below 0.9); velocity and density not corrected; none = off",
+     .doc = "wcsph: sun2017 = delta+ particle shifting after each step (Sun et al. 2017): none "
+            "on a free surface (the renormalisation matrix's smallest eigenvalue below 0.55), "
+            "its normal part removed within one support of it; velocity and density not "
+            "corrected; none = off",
      AT(scene, shifting)},
     {.path = "scheme.shifting_coefficient", .type = KT_DOUBLE, .def = "1", GT(0), LE(10),
      .unit = "1",
