@@ -10,7 +10,13 @@ series with no particle at any step fails. Prints a summary; exits 1 on any
 failure (naming it), 2 on bad arguments.
 
     xvfb-run -a pvpython paraview/check.py out/dam_break_3d.xdmf --steps 3 \
-        --arrays velocity,density,pressure,mass,id [--points 1000]
+        --arrays velocity,density,pressure,mass,id [--points 1000] \
+        [--solid-bounds 0:0,1.6,0,0.4,0,0.8 --solid-bounds 1:...]
+
+A series with solids (each time step a spatial collection of the particles and the solids'
+grid, io/solids.h) is also checked at its last time: the solids' grid is in both readers'
+output with the series' cell count, triangles or segments, finite points, and with
+--solid-bounds the bounds of each solid id's cells against the given numbers.
 
 The helpers below (series parsing, opening, fetching a time) are shared by render.py and
 surface.py, which import this file.
@@ -29,23 +35,42 @@ class CheckError(Exception):
     pass
 
 
+def _time_grids(xdmf):
+    """[(grid, particle grid), ...]: each time step of the temporal collection, in file
+    order, with its particles' Uniform grid (the step itself, or the Polyvertex grid of a
+    spatial collection of particles + solids)."""
+    root = ET.parse(xdmf).getroot()
+    out = []
+    for coll in root.iter("Grid"):
+        if coll.get("CollectionType") != "Temporal":
+            continue
+        for grid in coll.findall("Grid"):
+            if grid.get("GridType") == "Uniform":
+                out.append((grid, grid))
+            elif grid.get("CollectionType") == "Spatial":
+                parts = [g for g in grid.findall("Grid")
+                         if g.get("GridType") == "Uniform" and g.find("Topology") is not None
+                         and g.find("Topology").get("TopologyType") == "Polyvertex"]
+                if parts:
+                    out.append((grid, parts[0]))
+    return out
+
+
 def series_entries(xdmf):
     """[(step, time, h5 path), ...] from the temporal collection, in file order.
 
-    The step is the numeric suffix of the grid name (<name>_<step>), the h5 path the file
-    behind the geometry DataItem, resolved against the xdmf's directory."""
-    root = ET.parse(xdmf).getroot()
+    The step is the numeric suffix of the time step's grid name (<name>_<step>), the h5 path
+    the file behind the particles' geometry DataItem, resolved against the xdmf's
+    directory."""
     base = os.path.dirname(os.path.abspath(xdmf))
     out = []
-    for grid in root.iter("Grid"):
-        if grid.get("GridType") != "Uniform":
-            continue
+    for grid, part in _time_grids(xdmf):
         name = grid.get("Name", "")
         tail = name.rsplit("_", 1)[-1]
         step = int(tail) if tail.isdigit() else len(out)
         t = grid.find("Time")
         time = float(t.get("Value")) if t is not None else float(len(out))
-        item = grid.find("Geometry/DataItem")
+        item = part.find("Geometry/DataItem")
         h5 = None
         if item is not None and item.text and ":" in item.text:
             h5 = os.path.join(base, item.text.strip().split(":", 1)[0])
@@ -56,15 +81,26 @@ def series_entries(xdmf):
 def series_counts(xdmf):
     """The number of particles of each series entry, in file order: the first dimension of
     the geometry DataItem (None when it cannot be read)."""
-    root = ET.parse(xdmf).getroot()
     out = []
-    for grid in root.iter("Grid"):
-        if grid.get("GridType") != "Uniform":
-            continue
-        item = grid.find("Geometry/DataItem")
+    for _, part in _time_grids(xdmf):
+        item = part.find("Geometry/DataItem")
         dims = (item.get("Dimensions") or "").split() if item is not None else []
         out.append(int(dims[0]) if dims and dims[0].isdigit() else None)
     return out
+
+
+def series_solids(xdmf):
+    """(h5 path, cells) of the solids' grid the time steps show (io/solids.h), or None."""
+    base = os.path.dirname(os.path.abspath(xdmf))
+    for grid, part in _time_grids(xdmf):
+        for g in grid.findall("Grid"):
+            topo = g.find("Topology")
+            if g is part or topo is None or topo.get("TopologyType") == "Polyvertex":
+                continue
+            item = topo.find("DataItem")
+            return (os.path.join(base, item.text.strip().split(":", 1)[0]),
+                    int(topo.get("NumberOfElements")))
+    return None
 
 
 def pick_entry(xdmf, step):
@@ -121,16 +157,66 @@ def timesteps(reader):
     return [float(t) for t in ts]
 
 
-def fetch(reader, time):
-    """The reader's output at `time` as a local vtkDataSet (first leaf of a multiblock)."""
+def leaves(data):
+    """The datasets of a reader's output in order (itself when it is not composite)."""
+    if data is None:
+        return []
+    if not data.IsA("vtkCompositeDataSet"):
+        return [data]
+    out = []
+    it = data.NewTreeIterator()
+    it.VisitOnlyLeavesOn()
+    it.SkipEmptyNodesOn()
+    it.InitTraversal()
+    while not it.IsDoneWithTraversal():
+        out.append(it.GetCurrentDataObject())
+        it.GoToNextItem()
+    return out
+
+
+def is_solids(d):
+    """Whether a dataset is the solids' grid (cells with a `solid` cell array)."""
+    return d is not None and d.GetCellData().GetArray("solid") is not None
+
+
+def fetch_all(reader, time):
+    """The reader's output at `time` as (particles, solids) local vtkDataSets (solids None
+    when the series has none)."""
     from paraview import servermanager
     reader.UpdatePipeline(time)
     data = servermanager.Fetch(reader)
-    while data is not None and data.IsA("vtkMultiBlockDataSet"):
-        if data.GetNumberOfBlocks() < 1:
-            return None
-        data = data.GetBlock(0)
-    return data
+    ls = leaves(data)
+    parts = [d for d in ls if not is_solids(d)]
+    solids = [d for d in ls if is_solids(d)]
+    if data is not None and not ls and not data.IsA("vtkCompositeDataSet"):
+        parts = [data]
+    return (parts[0] if parts else None), (solids[0] if solids else None)
+
+
+def fetch(reader, time):
+    """The reader's particles at `time` as a local vtkDataSet."""
+    return fetch_all(reader, time)[0]
+
+
+def local_source(dataset):
+    """A pipeline source holding a local copy of a dataset (the builtin session)."""
+    from paraview import simple
+    copy = dataset.NewInstance()
+    copy.DeepCopy(dataset)
+    src = simple.TrivialProducer()
+    src.GetClientSideObject().SetOutput(copy)
+    src.UpdatePipeline()
+    return src
+
+
+def particles_source(reader, time, data):
+    """A source of the particles alone at `time`: the reader itself when its output holds
+    nothing else, else a copy of the particles' dataset `data` (a series with solids gives
+    the particles and the solids as two blocks, and a filter or representation meant for
+    the particles must not see the solids)."""
+    if fetch_all(reader, time)[1] is None:
+        return reader
+    return local_source(data)
 
 
 def load_step(xdmf, step):
@@ -158,6 +244,8 @@ def check_time(label, reader, time, arrays, points, problems, declared=None):
     from vtkmodules.util.numpy_support import vtk_to_numpy
     d = fetch(reader, time)
     where = "%s t=%g" % (label, time)
+    if d is None and declared == 0:
+        return 0, 0, []  # an empty step beside the solids: no particle block at all
     if d is None:
         problems.append("%s: no data" % where)
         return None
@@ -204,7 +292,66 @@ def check_time(label, reader, time, arrays, points, problems, declared=None):
     return npts, ncells, names
 
 
-def check_series(xdmf, steps, arrays, points):
+VTK_LINE = 3
+VTK_POLY_LINE = 4  # the legacy reader makes a Polyline of two points one
+VTK_TRIANGLE = 5
+
+
+def solid_bounds(d):
+    """{solid id: [xmin, xmax, ymin, ymax, zmin, zmax]} of the points of each id's cells."""
+    import numpy as np
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    pts = vtk_to_numpy(d.GetPoints().GetData()).astype(float)
+    cells = d.GetCells()
+    conn = vtk_to_numpy(cells.GetConnectivityArray()).astype(np.int64)
+    off = vtk_to_numpy(cells.GetOffsetsArray()).astype(np.int64)
+    sid = vtk_to_numpy(d.GetCellData().GetArray("solid")).astype(np.int64)
+    owner = np.repeat(np.arange(off.size - 1), np.diff(off))
+    out = {}
+    for k in np.unique(sid):
+        p = pts[conn[sid[owner] == k]]
+        out[int(k)] = [v for a in range(3) for v in (float(p[:, a].min()), float(p[:, a].max()))]
+    return out
+
+
+def check_solids(label, reader, time, declared, expect, problems):
+    """The solids' grid at `time`: present, its cell count the series' own, triangles (3D)
+    or segments (2D), finite points, and per solid id the bounds `expect` gives
+    ({id: [lo0, hi0, lo1, hi1(, lo2, hi2)]}, to 1e-9 of the scene's size; every id shown must
+    be expected). Returns a summary line or None."""
+    import numpy as np
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    where = "%s t=%g solids" % (label, time)
+    _, d = fetch_all(reader, time)
+    if d is None:
+        problems.append("%s: no solids grid in the reader's output" % where)
+        return None
+    nc = d.GetNumberOfCells()
+    if declared is not None and nc != declared:
+        problems.append("%s: %d cells, the series declares %d" % (where, nc, declared))
+    types = set(vtk_to_numpy(d.GetCellTypesArray()).tolist()) if nc else set()
+    if not types <= {VTK_LINE, VTK_POLY_LINE, VTK_TRIANGLE} or len(types) > 1:
+        problems.append("%s: cell types %s (triangles or segments expected)"
+                        % (where, sorted(types)))
+    if not _finite(d.GetPoints().GetData()):
+        problems.append("%s: non-finite points" % where)
+    got = solid_bounds(d)
+    if expect:
+        size = max(abs(v) for b in expect.values() for v in b) or 1.0
+        for k, b in sorted(expect.items()):
+            if k not in got:
+                problems.append("%s: no cells of solid %d (have %s)" % (where, k, sorted(got)))
+                continue
+            g = got[k][:len(b)]
+            if any(abs(x - y) > 1e-9 * size for x, y in zip(g, b)):
+                problems.append("%s: solid %d bounds %s, the scene gives %s" % (where, k, g, b))
+        extra = sorted(set(got) - set(expect))
+        if extra:
+            problems.append("%s: solids %s the scene does not have" % (where, extra))
+    return "%-12s t=%-12.6g solids: %d cells, ids %s" % (label, time, nc, sorted(got))
+
+
+def check_series(xdmf, steps, arrays, points, solids=None):
     problems = []
     summary = []
     if not os.path.isfile(xdmf):
@@ -214,6 +361,11 @@ def check_series(xdmf, steps, arrays, points):
     missing = [e[2] for e in entries if not e[2] or not os.path.isfile(e[2])]
     if missing:
         return ["%s: snapshot file %s missing" % (xdmf, m) for m in missing], summary
+    sol = series_solids(xdmf)
+    if sol and not os.path.isfile(sol[0]):
+        return ["%s: solids file %s missing" % (xdmf, sol[0])], summary
+    if solids is not None and not sol:
+        return ["%s: no solids grid in the series" % xdmf], summary
     summary.append("series %s: %d snapshots, steps %s" % (
         xdmf, len(entries), ", ".join(str(e[0]) for e in entries)))
     counts = series_counts(xdmf)
@@ -245,6 +397,10 @@ def check_series(xdmf, steps, arrays, points):
             if res:
                 summary.append("%-12s t=%-12.6g points=%-8d cells=%-8d arrays=%s"
                                % (label, t, res[0], res[1], ",".join(res[2])))
+        if sol:
+            line = check_solids(label, r, ts[-1], sol[1], solids, problems)
+            if line:
+                summary.append(line)
         summary.append("%-12s %d time steps from %g to %g" % (label, len(ts), ts[0], ts[-1]))
         from paraview import simple
         simple.Delete(r)
@@ -257,10 +413,22 @@ def main(argv):
     ap.add_argument("--steps", type=int, help="expected number of time steps")
     ap.add_argument("--points", type=int, help="expected number of points at first/last time")
     ap.add_argument("--arrays", default="", help="comma-separated point arrays that must exist")
+    ap.add_argument("--solid-bounds", action="append", default=None, metavar="ID:B",
+                    help="expected bounds of solid ID's surface, ID:xmin,xmax,ymin,ymax"
+                    "[,zmin,zmax] (repeat per solid; requires a solids grid)")
     args = ap.parse_args(argv)
     arrays = [a for a in args.arrays.split(",") if a]
+    solids = None
+    if args.solid_bounds is not None:
+        solids = {}
+        for item in args.solid_bounds:
+            try:
+                k, b = item.split(":", 1)
+                solids[int(k)] = [float(v) for v in b.split(",")]
+            except ValueError:
+                ap.error("--solid-bounds: expected ID:xmin,xmax,..., got '%s'" % item)
     try:
-        problems, summary = check_series(args.xdmf, args.steps, arrays, args.points)
+        problems, summary = check_series(args.xdmf, args.steps, arrays, args.points, solids)
     except Exception as e:
         problems, summary = ["%s: %s: %s" % (args.xdmf, type(e).__name__, e)], []
     for line in summary:

@@ -1,7 +1,7 @@
 """Render one snapshot of an SPH series as spheres coloured by a field, to a PNG.
 
     xvfb-run -a pvpython paraview/render.py out/dam_break_3d.xdmf --step 20 \
-        --field velocity --out frame.png [--size 1024x768] [--range MIN,MAX]
+        --field velocity --out frame.png [--size 1024x768] [--range MIN,MAX] [--no-solids]
 
 --step is the simulation step of the snapshot (the number in its file name); a negative
 value counts from the end (-1 = last snapshot). Vector fields are coloured by magnitude.
@@ -11,7 +11,9 @@ from the bounding box and particle count otherwise. The colour range is --range 
 given, else the 2nd to 98th percentile of the shown values (of the fluid particles when the
 snapshot flags wall particles), so that a few extreme values (a pressure spike at an impact)
 do not squeeze every other colour into one end of the map; values outside the range take
-the end colours. Exits 1 on failure.
+the end colours. When the series has solids (the container's walls, obstacles, solids:
+io/solids.h) they are drawn too, grey and translucent in 3D, as dark lines in 2D, and the
+camera frames them with the particles; --no-solids leaves them out. Exits 1 on failure.
 """
 import argparse
 import os
@@ -87,10 +89,11 @@ def setup_view(size):
     return view
 
 
-def place_camera(view, data, dim):
-    """Fit the camera: straight on in 2D, an oblique three-quarter view in 3D."""
+def place_camera(view, data, dim, bounds=None):
+    """Fit the camera: straight on in 2D, an oblique three-quarter view in 3D (on `bounds`
+    when given, else the data's)."""
     from paraview import simple
-    b = data.GetBounds()
+    b = bounds or data.GetBounds()
     c = [(b[0] + b[1]) / 2, (b[2] + b[3]) / 2, (b[4] + b[5]) / 2]
     cam = simple.GetActiveCamera()
     cam.SetFocalPoint(*c)
@@ -101,6 +104,25 @@ def place_camera(view, data, dim):
         cam.SetPosition(c[0] + 1.0, c[1] - 1.6, c[2] + 0.9)
         cam.SetViewUp(0, 0, 1)
     view.ResetCamera(False)
+
+
+def show_solids(solids, view, dim):
+    """The solids' surfaces: grey translucent triangles in 3D, dark lines in 2D."""
+    from paraview import simple
+    disp = simple.Show(check.local_source(solids), view)
+    disp.SetRepresentationType("Surface")
+    simple.ColorBy(disp, None)
+    if dim == 2:
+        disp.AmbientColor = disp.DiffuseColor = [0.08, 0.08, 0.1]
+        disp.LineWidth = 2.0
+    else:
+        disp.AmbientColor = disp.DiffuseColor = [0.75, 0.75, 0.78]
+        disp.Opacity = 0.3
+    return disp
+
+
+def union_bounds(a, b):
+    return [min(a[i], b[i]) if i % 2 == 0 else max(a[i], b[i]) for i in range(6)]
 
 
 def save_view(view, path, size):
@@ -121,11 +143,14 @@ def main(argv):
     ap.add_argument("--size", default="1024x768")
     ap.add_argument("--range", default="",
                     help="colour range MIN,MAX (default: the 2nd-98th percentiles)")
+    ap.add_argument("--no-solids", action="store_true",
+                    help="do not draw the solids' surfaces (drawn when the series has them)")
     args = ap.parse_args(argv)
     size = [int(v) for v in args.size.lower().split("x")]
 
     from paraview import simple
     step, time, h5, reader, data = check.load_step(args.xdmf, args.step)
+    solids = check.fetch_all(reader, time)[1]
     pd = data.GetPointData()
     arr = pd.GetArray(args.field)
     if arr is None:
@@ -138,7 +163,11 @@ def main(argv):
 
     view = setup_view(size)
     view.ViewTime = time
-    disp = simple.Show(reader, view)
+    # A series with solids gives the particles and the solids as two blocks: each is shown
+    # from its own copy, so the particles' representation never applies to the solids.
+    disp = simple.Show(check.particles_source(reader, time, data), view)
+    if solids is not None and not args.no_solids:
+        show_solids(solids, view, dim)
     disp.SetRepresentationType("Point Gaussian")
     disp.ShaderPreset = "Sphere"
     disp.GaussianRadius = 0.5 * particle_spacing(data, dim)
@@ -172,7 +201,8 @@ def main(argv):
     tdisp.WindowLocation = "Upper Left Corner"
     tdisp.Justification = "Left"
     tdisp.FontSize = 14
-    place_camera(view, data, dim)
+    place_camera(view, data, dim, union_bounds(data.GetBounds(), solids.GetBounds())
+                 if solids is not None and not args.no_solids else None)
     save_view(view, args.out, size)
     print("wrote %s (step %d, t = %g s, %d particles, field %s, colours %g to %g)"
           % (args.out, step, time, data.GetNumberOfPoints(), args.field, lo, hi))

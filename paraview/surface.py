@@ -132,6 +132,7 @@ def main(argv):
         if pd.GetArray(a) is None:
             raise check.CheckError("%s: point array '%s' missing (needed by the SPH "
                                    "interpolator)" % (args.xdmf, a))
+    src = check.particles_source(reader, time, data)  # the particles without the solids
     attrs = check.snapshot_attrs(h5) if h5 and os.path.isfile(h5) else {}
     b = data.GetBounds()
     dim = int(attrs.get("dimension", 2 if b[5] - b[4] == 0 else 3))
@@ -155,13 +156,13 @@ def main(argv):
         cell *= (npoints / args.max_cells) ** (1.0 / dim)
 
     if dim == 3:
-        interp = simple.SPHVolumeInterpolator(Input=reader, Source="Bounded Volume")
+        interp = simple.SPHVolumeInterpolator(Input=src, Source="Bounded Volume")
         interp.Source.Origin = lo
         interp.Source.Scale = [hi[i] - lo[i] for i in range(3)]
         interp.Source.RefinementMode = "Use cell-size"
         interp.Source.CellSize = cell
     else:
-        interp = simple.SPHPlaneInterpolator(Input=reader, Source="Bounded Plane")
+        interp = simple.SPHPlaneInterpolator(Input=src, Source="Bounded Plane")
         interp.Source.BoundingBox = [lo[0], hi[0], lo[1], hi[1], -support, support]
         interp.Source.Center = [(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, 0.0]
         interp.Source.Normal = [0.0, 0.0, 1.0]
@@ -196,7 +197,7 @@ def main(argv):
         sdisp.DiffuseColor = [0.35, 0.62, 0.92]
         sdisp.AmbientColor = [0.35, 0.62, 0.92]
         sdisp.Specular = 0.4
-        odisp = simple.Show(simple.Outline(Input=reader), view)
+        odisp = simple.Show(simple.Outline(Input=src), view)
         odisp.ColorArrayName = ["POINTS", ""]
         odisp.DiffuseColor = [0.9, 0.9, 0.9]
         odisp.AmbientColor = [0.9, 0.9, 0.9]

@@ -8,6 +8,9 @@
 #   paraview_surface  paraview/surface.py (SPH volume interpolator + contour) on step 20
 #   paraview_wcsph    the 2D wcsph dam break (wall particles, their boundary flag), check.py
 #   paraview_empty    tank_fill (no particle at step 0): check.py, render.py --range
+#   paraview_solids_* the solids' grid of cylinder_in_tank_2d, stl_obstacle_3d and
+#                     spheric_test2: check.py against the scene's bounds, render.py with and
+#                     without the solids
 # Each step starts its own Xvfb on a display the server picks (run_paraview_check.sh), so the
 # steps can run in parallel. paraview_run sets up the fixture the other two read, so
 # `ctest -R paraview_render` reruns the simulation first.
@@ -27,7 +30,7 @@ endforeach()
 
 set(SPH_PV_OUT ${CMAKE_CURRENT_BINARY_DIR}/paraview_out)
 set(SPH_PV_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/run_paraview_check.sh)
-foreach(mode run render surface wcsph empty)
+foreach(mode run render surface wcsph empty solids_2d solids_stl solids_box)
   add_test(NAME paraview_${mode}
     COMMAND sh ${SPH_PV_SCRIPT} ${mode} $<TARGET_FILE:sph_driver> "${SPH_PVPYTHON}"
             "${SPH_XVFB}" "${SPH_PYTHON3}" ${PROJECT_SOURCE_DIR} ${SPH_PV_OUT})

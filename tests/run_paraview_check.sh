@@ -14,6 +14,11 @@
 #   run_paraview_check.sh empty   SPH PVPYTHON XVFB PYTHON3 SRC OUT
 #       tank_fill (an emitter: no particle at step 0) for 40 steps, then paraview/check.py
 #       (the empty first steps accepted) and render.py --range on the last step
+#   run_paraview_check.sh solids_2d|solids_stl|solids_box  SPH PVPYTHON XVFB PYTHON3 SRC OUT
+#       cylinder_in_tank_2d, stl_obstacle_3d or spheric_test2 (coarse) for 2 steps, then
+#       paraview/check.py with the solids' bounds tests/solids_expect.py reads from the
+#       scene (box, obstacle corners, disc centre +- radius, the STL's own vertices), and
+#       render.py with the solids and with --no-solids (neither PNG blank)
 set -u
 mode=$1 sph=$2 pvpython=$3 xvfb=$4 python3=$5 src=$6 out=$7
 series="$out/dam_break_3d.xdmf"
@@ -154,9 +159,35 @@ empty)
     grep -q 'Dimensions="0 ' "$w/tank_fill.xdmf" || fail "the series does not start empty"
     pv "$src/paraview/check.py" "$w/tank_fill.xdmf" --steps 5 --arrays velocity,density,pressure ||
         fail "paraview/check.py failed on a series that starts empty"
+    # --no-solids: the camera then frames the few particles, not the whole tank, so the
+    # image is more than the 2% of pixels png_check asks of it.
     pv "$src/paraview/render.py" "$w/tank_fill.xdmf" --step -1 --field velocity --range 0,2 \
-        --out "$w/render.png" || fail "paraview/render.py --range failed"
+        --no-solids --out "$w/render.png" || fail "paraview/render.py --range failed"
     png_check "$w/render.png"
+    ;;
+solids_2d | solids_stl | solids_box)
+    case "$mode" in
+    solids_2d) scene=cylinder_in_tank_2d set="" ;;
+    solids_stl) scene=stl_obstacle_3d set="" ;;
+    solids_box) scene=spheric_test2 set="fluid.spacing=0.05" ;;
+    esac
+    w="$out/../paraview_$mode"
+    rm -rf "$w" && mkdir -p "$w" || fail "cannot create $w"
+    "$sph" run "$src/drivers/scenes/$scene.yaml" --steps 2 --snapshot-every 1 \
+        ${set:+--set "$set"} --out "$w" || fail "sph run exited with $?"
+    [ -f "$w/${scene}_solids.h5" ] || fail "$w/${scene}_solids.h5 missing"
+    expect=$("$python3" "$src/tests/solids_expect.py" "$src/drivers/scenes/$scene.yaml") ||
+        fail "tests/solids_expect.py failed on $scene"
+    # shellcheck disable=SC2086 # one --solid-bounds argument a line, none with spaces
+    pv "$src/paraview/check.py" "$w/$scene.xdmf" --steps 3 --arrays velocity,density $expect ||
+        fail "paraview/check.py failed on the solids of $scene"
+    pv "$src/paraview/render.py" "$w/$scene.xdmf" --step -1 --field velocity \
+        --out "$w/render.png" || fail "paraview/render.py failed on $scene"
+    png_check "$w/render.png"
+    pv "$src/paraview/render.py" "$w/$scene.xdmf" --step -1 --field velocity --no-solids \
+        --out "$w/render_no_solids.png" || fail "paraview/render.py --no-solids failed"
+    png_check "$w/render_no_solids.png"
+    cmp -s "$w/render.png" "$w/render_no_solids.png" && fail "--no-solids changed nothing"
     ;;
 *)
     fail "unknown mode '$mode'"

@@ -27,6 +27,7 @@ LAYERS = [
     (2, "scene/"),
     (2, "io/files"), (2, "io/snapshot"), (2, "io/xdmf"), (2, "io/energy_log"), (2, "io/h5util"),
     (2, "io/rundir"), (2, "io/digest"),
+    (2, "io/solids"),           # the solids' surfaces file (geometry/tess from the scene)
     (3, "state"),
     (4, "physics/"),            # neighbour passes over the state
     (5, "schemes/"),

@@ -14,6 +14,7 @@
 #include "io/digest.h"
 #include "io/files.h"
 #include "io/rundir.h"
+#include "io/solids.h"
 #include "integrators/integrator.h"
 #include "measure/probes.h"
 #include "scene/scene.h"
@@ -237,6 +238,34 @@ sph_status checkpoint_log_line(sph_sim *sim)
     return io_energy_write(&sim->out.log, &row, &sim->err);
 }
 
+/* Rank 0: the solids' surfaces, once per series (a restart writes the same file again), and
+ * the series' reference to them; a scene without any solid writes none. Solids that move
+ * would be written per output time: io_solids_write with that time's poses. */
+static sph_status write_solids(sph_sim *sim)
+{
+    io_series *s = &sim->out.series;
+    tess_mesh m;
+    sph_status st = io_solids_build(&sim->sc, (const int(*)[2])sim->model.face_open, &m,
+                                    &sim->err);
+    if (st != SPH_OK)
+        return st;
+    s->solids_file[0] = 0;
+    s->solids_cells = 0;
+    if (m.ncells > 0) {
+        char file[sizeof s->solids_file];
+        int k = snprintf(file, sizeof file, "%s_solids.h5", sim->sc.name);
+        st = k > 0 && (size_t)k < sizeof file
+                 ? io_solids_write(sim->out.out_dir, file, &m, NULL, 0, &sim->err)
+                 : err_set(&sim->err, SPH_ERR_INPUT, "scene name too long for the solids file");
+        if (st == SPH_OK) {
+            memcpy(s->solids_file, file, sizeof file);
+            s->solids_cells = m.ncells;
+        }
+    }
+    tess_free(&m);
+    return st;
+}
+
 sph_status checkpoint_open_outputs(sph_sim *sim, int append)
 {
     snprintf(sim->out.xdmf_path, sizeof sim->out.xdmf_path, "%s%s%s.xdmf", sim->out.out_dir,
@@ -266,6 +295,8 @@ sph_status checkpoint_open_outputs(sph_sim *sim, int append)
                  sim->sc.name);
         st = io_write_text_atomic(path, sim->out.resolved, &sim->err);
     }
+    if (st == SPH_OK)
+        st = write_solids(sim);
     return st;
 }
 

@@ -53,7 +53,7 @@ static int is_series_suffix(const char *rest, int *marks_run)
             *marks_run = 1;
             return 1;
         }
-    return strcmp(rest, "_used.yaml") == 0;
+    return strcmp(rest, "_used.yaml") == 0 || strcmp(rest, "_solids.h5") == 0;
 }
 
 /* Every file of the series of `name` in dir; *used when one of them marks a run. 0 when the

@@ -81,8 +81,8 @@ static int series_describe_from(io_series *s, const char *path)
     return ok;
 }
 
-static void xdmf_item(strbuf *b, const char *indent, size_t n, int ncomp, char kind,
-                      const char *file, const char *dataset)
+static void xdmf_item_in(strbuf *b, const char *indent, size_t n, int ncomp, char kind,
+                         const char *file, const char *group, const char *dataset)
 {
     const char *nt = kind == 'd' ? "Float" : kind == 'l' ? "Int" : "UChar";
     int prec = kind == 'b' ? 1 : 8;
@@ -91,9 +91,40 @@ static void xdmf_item(strbuf *b, const char *indent, size_t n, int ncomp, char k
         sb_printf(b, " %d", ncomp);
     sb_printf(b, "\" NumberType=\"%s\" Precision=\"%d\" Format=\"HDF\">", nt, prec);
     sb_xml(b, file);
-    sb_printf(b, ":/particles/");
+    sb_printf(b, ":/%s/", group);
     sb_xml(b, dataset);
     sb_printf(b, "</DataItem>\n");
+}
+
+static void xdmf_item(strbuf *b, const char *indent, size_t n, int ncomp, char kind,
+                      const char *file, const char *dataset)
+{
+    xdmf_item_in(b, indent, n, ncomp, kind, file, "particles", dataset);
+}
+
+/* The solids' grid of one time step (io/solids.h). */
+static void solids_grid(strbuf *b, const io_series *s, const char *name, int dim)
+{
+    const int nv = dim == 2 ? 2 : 3;
+    const size_t nc = s->solids_cells;
+    sb_printf(b, "        <Grid Name=\"");
+    sb_xml(b, name);
+    sb_printf(b, "_solids\" GridType=\"Uniform\">\n");
+    if (dim == 2)
+        sb_printf(b, "          <Topology TopologyType=\"Polyline\" NumberOfElements=\"%zu\" "
+                     "NodesPerElement=\"2\">\n", nc);
+    else
+        sb_printf(b, "          <Topology TopologyType=\"Triangle\" NumberOfElements=\"%zu\">\n",
+                  nc);
+    xdmf_item_in(b, "            ", nc, nv, 'l', s->solids_file, "solids", "connectivity");
+    sb_printf(b, "          </Topology>\n");
+    sb_printf(b, "          <Geometry GeometryType=\"%s\">\n", dim == 2 ? "XY" : "XYZ");
+    xdmf_item_in(b, "            ", nc * (size_t)nv, dim, 'd', s->solids_file, "solids", "points");
+    sb_printf(b, "          </Geometry>\n");
+    sb_printf(b, "          <Attribute Name=\"solid\" AttributeType=\"Scalar\" Center=\"Cell\">\n");
+    xdmf_item_in(b, "            ", nc, 1, 'l', s->solids_file, "solids", "solid");
+    sb_printf(b, "          </Attribute>\n");
+    sb_printf(b, "        </Grid>\n");
 }
 
 static const char *attribute_kind(int ncomp, int dim)
@@ -122,10 +153,21 @@ static char *series_xml(const io_series *s, const char *name)
         const io_series_entry *e = &s->e[i];
         char tbuf[40];
         io_fmt_double(tbuf, sizeof tbuf, e->time);
+        const int with_solids = s->solids_file[0] != 0;
         sb_printf(&b, "      <Grid Name=\"");
         sb_xml(&b, name);
-        sb_printf(&b, "_%06ld\" GridType=\"Uniform\">\n", e->step);
-        sb_printf(&b, "        <Time Value=\"%s\"/>\n", tbuf);
+        if (with_solids) {
+            /* A spatial collection: the particles' grid (first), then the solids'. */
+            sb_printf(&b, "_%06ld\" GridType=\"Collection\" CollectionType=\"Spatial\">\n",
+                      e->step);
+            sb_printf(&b, "        <Time Value=\"%s\"/>\n", tbuf);
+            sb_printf(&b, "      <Grid Name=\"");
+            sb_xml(&b, name);
+            sb_printf(&b, "_%06ld_particles\" GridType=\"Uniform\">\n", e->step);
+        } else {
+            sb_printf(&b, "_%06ld\" GridType=\"Uniform\">\n", e->step);
+            sb_printf(&b, "        <Time Value=\"%s\"/>\n", tbuf);
+        }
         sb_printf(&b,
                   "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%zu\" "
                   "NodesPerElement=\"1\">\n",
@@ -145,6 +187,10 @@ static char *series_xml(const io_series *s, const char *name)
             sb_printf(&b, "        </Attribute>\n");
         }
         sb_printf(&b, "      </Grid>\n");
+        if (with_solids) {
+            solids_grid(&b, s, name, dim);
+            sb_printf(&b, "      </Grid>\n");
+        }
     }
     sb_printf(&b, "    </Grid>\n  </Domain>\n</Xdmf>\n");
     return sb_take(&b);

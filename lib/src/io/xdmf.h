@@ -11,6 +11,10 @@
  * - A series scan reads each snapshot's seal (digest.h: time, particle count, kind) and no
  *   HDF5; a file without a sound seal is not part of the series. HDF5 opens a snapshot only
  *   to list its fields, after its whole digest is checked.
+ * - With a solids file (io_series.solids_file) each time step is a spatial collection of
+ *   two uniform grids, the particles (first) and the solids (triangles or segments with a
+ *   cell attribute `solid`), with the Time on the collection; without one the text is
+ *   byte for byte what it was before solids were drawn.
  * - No exit, no abort, no global mutable state; HDF5's error printing is silenced while a
  *   snapshot is read for the series. */
 #ifndef SPH_IO_XDMF_H
@@ -41,6 +45,12 @@ typedef struct io_series {
     char field_name[32][32];
     int field_ncomp[32];
     char field_type[32];
+    /* The solids' grid (io/solids.h) shown at every time step next to the particles: a file
+     * relative to the xdmf's directory ("" = none: each time step is the particles' grid
+     * alone, as before), its cells (triangles in 3D, segments in 2D). Set by the caller;
+     * io_series_scan leaves it. */
+    char solids_file[256];
+    size_t solids_cells;
 } io_series;
 
 /* Record a snapshot and rewrite <dir>/<name>.xdmf whole (temp + rename).
