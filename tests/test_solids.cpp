@@ -9,6 +9,7 @@
 #include <hdf5.h>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <string>
@@ -465,4 +466,56 @@ TEST(SolidsFile, HoldsTheCellsAndMovesOnlyThePosedSolid)
     EXPECT_EQ(cells, 24);
     H5Fclose(a);
     H5Fclose(b);
+}
+
+namespace {
+int run_sph(const std::string &args)
+{
+    const std::string cmd = std::string(SPH_EXE) + " " + args + " > /dev/null 2>&1";
+    return std::system(cmd.c_str());
+}
+size_t count_of(const std::string &text, const std::string &what)
+{
+    size_t n = 0;
+    for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1))
+        n++;
+    return n;
+}
+} // namespace
+
+TEST(SolidsRun, EveryTimeStepShowsTheSolidsAndARestartKeepsThem)
+{
+    const std::string dir = make_temp_dir("solids_run");
+    const std::string scene = std::string(SPH_SOURCE_DIR) + "/drivers/scenes/cylinder_in_tank_2d.yaml";
+    ASSERT_EQ(run_sph("run " + scene + " --steps 4 --snapshot-every 2 --out " + dir), 0);
+    const std::string solids = read_file(dir + "/cylinder_in_tank_2d_solids.h5");
+    const std::string xdmf = read_file(dir + "/cylinder_in_tank_2d.xdmf");
+    ASSERT_FALSE(solids.empty());
+    // three time steps (0, 2, 4), each a spatial collection naming the solids' grid
+    EXPECT_EQ(count_of(xdmf, "CollectionType=\"Spatial\""), 3u);
+    EXPECT_EQ(count_of(xdmf, "cylinder_in_tank_2d_solids.h5:/solids/points"), 3u);
+    EXPECT_EQ(count_of(xdmf, "TopologyType=\"Polyline\""), 3u);
+
+    // A restart from step 2 rebuilds the series from the snapshots: the solids stay in every
+    // time step, and their file is written again with the same bytes.
+    ASSERT_EQ(run_sph("run " + scene + " --restart " + dir +
+                      "/cylinder_in_tank_2d_000002.h5 --steps 4 --snapshot-every 2 --out " + dir),
+              0);
+    const std::string again = read_file(dir + "/cylinder_in_tank_2d.xdmf");
+    EXPECT_EQ(count_of(again, "CollectionType=\"Spatial\""), 4u); // 0, 2, 4, 6
+    EXPECT_EQ(count_of(again, "cylinder_in_tank_2d_solids.h5:/solids/points"), 4u);
+    EXPECT_EQ(read_file(dir + "/cylinder_in_tank_2d_solids.h5"), solids);
+}
+
+TEST(SolidsRun, NoWallNoSolidsFileAndThePlainSeries)
+{
+    // Periodic on both axes and no walls on any face: nothing to draw.
+    const std::string dir = make_temp_dir("solids_none");
+    const std::string scene = std::string(SPH_SOURCE_DIR) + "/drivers/scenes/taylor_green_2d.yaml";
+    ASSERT_EQ(run_sph("run " + scene + " --steps 2 --snapshot-every 1 --out " + dir), 0);
+    EXPECT_NE(access((dir + "/taylor_green_2d_solids.h5").c_str(), F_OK), 0);
+    const std::string xdmf = read_file(dir + "/taylor_green_2d.xdmf");
+    EXPECT_EQ(count_of(xdmf, "Spatial"), 0u);
+    EXPECT_EQ(count_of(xdmf, "GridType=\"Uniform\""), 3u);
+    EXPECT_EQ(count_of(xdmf, "solids"), 0u);
 }

@@ -112,7 +112,7 @@ def check_whole(d, last_step=None):
             f["particles/position"][...]
     if last_step is not None and grids[-1].get("Name") != "%s_%06d" % (NAME, last_step):
         fail("%s: the XDMF's last grid is %s, not step %d" % (d, grids[-1].get("Name"), last_step))
-    return files
+    return set(f for f in files if f != NAME + "_solids.h5")  # the snapshots it names
 
 
 def same_run(a, b, skip=("wall_seconds",)):
@@ -336,7 +336,7 @@ def case_overwrite():
         fail("overwrite: exit %d:\n%s" % (rc, out))
     got = sorted(os.listdir(d))
     want = sorted(keep + [NAME + ".xdmf", NAME + "_energy.csv", NAME + "_used.yaml",
-                          NAME + "_000000.h5", NAME + "_000010.h5"])
+                          NAME + "_solids.h5", NAME + "_000000.h5", NAME + "_000010.h5"])
     if got != want:
         fail("overwrite: the directory holds %s, expected %s" % (got, want))
     check_whole(d, 10)
