@@ -14,7 +14,7 @@ pkgs=(build-essential cmake ninja-build pkg-config
       libopenmpi-dev openmpi-bin
       libmpich-dev mpich libhdf5-mpich-dev
       paraview python3-paraview xvfb xauth
-      python3-numpy python3-h5py python3-matplotlib python3-xxhash
+      python3-numpy python3-h5py python3-matplotlib python3-xxhash python3-yaml
       clang libclang-rt-14-dev)
 missing=()
 for p in "${pkgs[@]}"; do
