@@ -74,7 +74,8 @@ TEST_F(Verify, EverySnapshotOfASerialRunPasses)
 {
     int n = 0;
     for (const std::string &f : list_dir(dir + "/run")) {
-        if (f.size() < 3 || f.compare(f.size() - 3, 3, ".h5") != 0)
+        if (f.size() < 3 || f.compare(f.size() - 3, 3, ".h5") != 0 ||
+            f.find("_solids.h5") != std::string::npos) // the solids' surfaces: no snapshot
             continue;
         std::string msg;
         EXPECT_EQ(verify(dir + "/run/" + f, &msg), SPH_OK) << f << ": " << msg;
