@@ -240,7 +240,7 @@ Y
     for s in 000001 000002 000003 000010 000020; do same_h5 ref/fast_$s.h5 p4/fast_$s.h5; done
     /usr/bin/python3 - p4 <<'PY' || fail "ids"
 import sys, glob, h5py, numpy as np
-for p in sorted(glob.glob(sys.argv[1] + "/fast_*.h5")):
+for p in sorted(glob.glob(sys.argv[1] + "/fast_[0-9]*.h5")):
     ids = np.sort(h5py.File(p, "r")["particles/id"][:])
     if not np.array_equal(ids, np.arange(len(ids))) or len(ids) != 25:
         print(p, "ids lost or duplicated", file=sys.stderr); sys.exit(1)
@@ -285,7 +285,7 @@ verify)
     # good file as the uninterrupted run continues.
     s="$scenes/block_in_box.yaml"
     run 3 p3 "$s" --steps 20 --snapshot-every 10 > /dev/null || fail "3 ranks"
-    for f in p3/*.h5; do
+    for f in p3/*_[0-9][0-9][0-9][0-9][0-9][0-9].h5; do # snapshots, not the solids
         out=$("$sph" info "$f" --verify) || fail "$f: sph info --verify exit $?"
         grep -q "verified: checksums and ranges OK" <<< "$out" || fail "$f does not verify"
     done
@@ -389,7 +389,7 @@ disk_full)
     grep -q "No space left on device" <<< "$out" || fail "no disk message: $out"
     if grep -q -i -E "signal|segmentation|core dumped" <<< "$out"; then fail "a rank crashed: $out"; fi
     n=0
-    for f in disk/o/*.h5; do
+    for f in disk/o/*_[0-9][0-9][0-9][0-9][0-9][0-9].h5; do # snapshots, not the solids
         "$sph" info --verify "$f" > /dev/null || fail "$f does not verify"
         n=$((n + 1))
     done
