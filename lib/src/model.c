@@ -22,6 +22,8 @@
 #include "particles/build.h"
 #include "physics/neighbours.h"
 #include "schemes/scheme.h"
+#include "scene/timefn.h"
+#include "step/moving.h"
 
 /* The kernels of each use (density, pressure, viscosity, colour) and the support of the
  * passes the scene runs: the largest support among the kernels it uses. 0 when a kernel
@@ -324,6 +326,8 @@ sph_status model_register_fields(sph_sim *sim)
     /* A diagnostic only when asked for by name: not part of "all fields". */
     if (ok && sc->nfields > 0 && want_output(sc, "neighbours"))
         ok = add_field(sim, &sim->f.nbr, "neighbours", "1", FIELD_I64, 1, FIELD_SORT | FIELD_OUTPUT);
+    if (ok) /* motion: the moving bodies' built positions (step/moving) */
+        ok = moving_register_fields(sim);
     if (ok)
         ok = sim->integ->register_fields(sim);
     if (ok && probes_register_fields(sim) != SPH_OK) /* the probes' fields, when any */
@@ -375,15 +379,7 @@ sph_status model_setup_kernels(sph_sim *sim)
 /* The time function of a scheduled force at t (its window checked by the caller). */
 static double force_factor(const scene_force *f, double t)
 {
-    const double s = t - f->start;
-    switch (f->kind) {
-    case FORCE_SINE:
-        return sin(2.0 * M_PI * f->frequency * s + f->phase);
-    case FORCE_RAMP:
-        return s < f->ramp_time ? s / f->ramp_time : 1.0;
-    default:
-        return 1.0;
-    }
+    return timefn_value(f->kind, f->frequency, f->phase, f->ramp_time, t - f->start);
 }
 
 void model_body_forces(sph_sim *sim)

@@ -145,6 +145,17 @@ typedef struct sim_control {
     int stop_signal;    /* the signal of SPH_STOP_SIGNAL */
 } sim_control;
 
+/* motion (step/moving): the prescribed motions of obstacles and solids (boundary.motions).
+ * Owned by step/moving; the integrators set stage_time before each rate evaluation. */
+typedef struct sim_motion {
+    int f_body;        /* field: 0 = not moving, k + 1 = boundary.motions k (-1: no motions) */
+    int f_ref;         /* field: the particle's built position (the body frame) */
+    int f_accel;       /* field: the wall's acceleration (Adami), or -1 */
+    double stage_time; /* s: the time of the rate evaluation about to run */
+    double power;      /* W: the solids' power on the fluid at the step's first evaluation */
+    double work;       /* J: the solids' work on the fluid this step (energy log solid_work) */
+} sim_motion;
+
 struct sph_sim {
     sph_error err;
     scene sc;
@@ -176,6 +187,7 @@ struct sph_sim {
     double timer[SIM_T_COUNT];
 
     void *probes; /* measure/probes: its state, NULL when the scene declares no probe */
+    sim_motion motion; /* step/moving */
 };
 
 #ifdef __cplusplus

@@ -3,6 +3,7 @@
 #include "integrators/integrator.h"
 
 #include "integrators/cfl.h"
+#include "step/moving.h"
 #include "step/rates.h"
 
 extern const integrator_ops integrator_euler, integrator_modified_euler, integrator_midpoint,
@@ -22,6 +23,7 @@ const integrator_ops *integrator_for(scene_integrator id)
 
 sph_status integrator_step(sph_sim *sim)
 {
+    sim->motion.stage_time = sim->clock.time; /* motion: the first evaluation's time */
     sph_status st = rates_compute(sim);
     if (st != SPH_OK)
         return st;
@@ -31,5 +33,8 @@ sph_status integrator_step(sph_sim *sim)
     const double left = sim->sc.t_end - sim->clock.time;
     if (left > SIM_TIME_TOL * sim->clock.dt && sim->clock.dt > left)
         sim->clock.dt = left;
-    return sim->integ->step(sim, sim->clock.dt);
+    if ((st = sim->integ->step(sim, sim->clock.dt)) != SPH_OK)
+        return st;
+    moving_end_step(sim, sim->clock.dt); /* motion: the walls at the step's end */
+    return SPH_OK;
 }

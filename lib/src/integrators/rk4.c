@@ -15,6 +15,7 @@ static sph_status rk4_step(sph_sim *sim, double dt)
     static const double weight[4] = {1.0, 2.0, 2.0, 1.0};
     for (int s = 0; s < 4; s++) {
         if (s > 0) {
+            sim->motion.stage_time = sim->clock.time + stage_c[s - 1] * dt; /* motion */
             sph_status st = rates_compute(sim);
             if (st != SPH_OK)
                 return st;

@@ -29,6 +29,7 @@ static sph_status two_stage_step(sph_sim *sim, double dt, int heun)
         v[k] += c * ak;
     }
     stage_density_predict(sim, c, 1, 0.0);
+    sim->motion.stage_time = sim->clock.time + c; /* motion: the second evaluation's time */
     sph_status st = rates_compute(sim);
     if (st != SPH_OK)
         return st;

@@ -234,6 +234,7 @@ sph_status checkpoint_log_line(sph_sim *sim)
     row.outflow_mass = sim->stats.outflow_mass;
     row.inflow_energy = sim->stats.inflow_energy;
     row.outflow_energy = sim->stats.outflow_energy;
+    row.solid_work = sim->motion.work; /* motion */
     return io_energy_write(&sim->out.log, &row, &sim->err);
 }
 
@@ -255,7 +256,8 @@ sph_status checkpoint_open_outputs(sph_sim *sim, int append)
     snprintf(sim->out.xdmf_path, sizeof sim->out.xdmf_path, "%s%s%s.xdmf", sim->out.out_dir,
              *sim->out.out_dir ? "/" : "", sim->sc.name);
     st = io_energy_open(&sim->out.log, sim->out.out_dir, sim->sc.name, append, sim->clock.step + 1,
-                        sim->sc.ninlets + sim->sc.noutlets > 0, &sim->err);
+                        (sim->sc.ninlets + sim->sc.noutlets > 0 ? IO_ENERGY_FLOWS : 0) |
+                            (sim->sc.nmotions > 0 ? IO_ENERGY_SOLIDS : 0), &sim->err);
     if (st != SPH_OK)
         return st;
     if (!sim->out.resolved)

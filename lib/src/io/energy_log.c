@@ -2,6 +2,7 @@
 #include "io/energy_log.h"
 
 #include <errno.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -28,8 +29,12 @@ sph_status io_energy_open(io_energy_log *log, const char *dir, const char *name,
                           long first_step, int flows, sph_error *err)
 {
     log->fp = NULL;
-    log->flows = flows;
-    const char *energy_header = flows ? energy_header_flows : energy_header_plain;
+    log->flows = flows & IO_ENERGY_FLOWS;
+    log->solids = (flows & IO_ENERGY_SOLIDS) != 0; /* motion: the solids' work column */
+    const char *base = log->flows ? energy_header_flows : energy_header_plain;
+    char energy_header[sizeof energy_header_flows + 16];
+    snprintf(energy_header, sizeof energy_header, "%.*s%s\n", (int)strlen(base) - 1, base,
+             log->solids ? ",solid_work" : "");
     return io_log_open(&log->fp, log->path, sizeof log->path, dir, name, "_energy.csv",
                        "energy log", energy_header, append, before_step, &first_step, err);
 }
@@ -51,6 +56,8 @@ sph_status io_energy_write(io_energy_log *log, const io_energy_row *w, sph_error
     if (log->flows && k > 0 && (size_t)k < sizeof line) /* the open-boundary columns */
         k += snprintf(line + k - 1, sizeof line - (size_t)(k - 1), ",%.17g,%.17g,%.17g,%.17g\n",
                       w->inflow_mass, w->outflow_mass, w->inflow_energy, w->outflow_energy) - 1;
+    if (log->solids && k > 0 && (size_t)k < sizeof line) /* motion: the solids' work */
+        k += snprintf(line + k - 1, sizeof line - (size_t)(k - 1), ",%.17g\n", w->solid_work) - 1;
     if (k < 0 || (size_t)k >= sizeof line)
         return err_set(err, SPH_ERR_RUNTIME, "cannot format a line of %s", log->path);
     return io_append_whole(log->fp, log->path, line, (size_t)k, err);

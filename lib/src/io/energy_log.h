@@ -33,17 +33,22 @@ typedef struct io_energy_row {
     double wall_seconds;
     /* open boundaries (written only by a log opened with flows): kg and J this step */
     double inflow_mass, outflow_mass, inflow_energy, outflow_energy;
+    double solid_work; /* motion: J the moving solids did on the fluid this step (solids) */
 } io_energy_row;
 
 typedef struct io_energy_log {
     FILE *fp;
     char path[1024];
     int flows; /* the four open-boundary columns follow wall_seconds */
+    int solids; /* motion: the column solid_work follows (a scene with boundary.motions) */
 } io_energy_log;
 
 /* flows: the scene has inlets or outlets; the log then has the columns inflow_mass,
  * outflow_mass, inflow_energy, outflow_energy after wall_seconds (a scene without them keeps
  * the columns it always had). */
+/* motion: `flows` is a set of IO_ENERGY_* bits; IO_ENERGY_SOLIDS adds the last column
+ * solid_work (the work of the moving solids on the fluid this step, J). */
+enum { IO_ENERGY_FLOWS = 1, IO_ENERGY_SOLIDS = 2 };
 sph_status io_energy_open(io_energy_log *log, const char *dir, const char *name, int append,
                           long first_step, int flows, sph_error *err);
 sph_status io_energy_write(io_energy_log *log, const io_energy_row *row, sph_error *err);

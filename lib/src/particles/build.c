@@ -6,6 +6,8 @@
 
 #include <gsl/gsl_rng.h>
 
+#include "step/moving.h"
+
 /* The particle mass at fluid.spacing when the scene does not give one: the summation density
  * of an infinite lattice at that spacing then equals `density` exactly (fluid.mass_density,
  * or the scheme's lattice density, e.g. rho_0 where a stiff EOS would turn a lattice-sum
@@ -164,6 +166,8 @@ static sph_status build_solid_walls(sph_sim *sim, double depth)
                     if (st == SPH_OK && sim->f.solid >= 0) /* for force probes */
                         ((int64_t *)fields_data(&sim->reg, sim->f.solid))[sim->reg.n - 1] =
                             sc->nobstacles + o + 1;
+                    if (st == SPH_OK) /* motion */
+                        moving_tag(sim, sim->reg.n - 1, -1, o);
                 }
     }
     return st;
@@ -241,6 +245,8 @@ sph_status build_walls(sph_sim *sim)
              * measurement needs it */
             if (st == SPH_OK && sim->f.solid >= 0)
                 ((int64_t *)fields_data(&sim->reg, sim->f.solid))[sim->reg.n - 1] = o + 1;
+            if (st == SPH_OK) /* motion */
+                moving_tag(sim, sim->reg.n - 1, o, -1);
         }
     }
     if (st == SPH_OK && sc->nsolids > 0) /* shapes */

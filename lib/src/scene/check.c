@@ -20,6 +20,7 @@
 #include <string.h>
 
 #include "scene/keys.h"
+#include "scene/motion.h"
 #include "scene/shapes.h"
 
 /* A failure of a check across keys, named where key `path` was set (pp), or at line 1 of
@@ -607,6 +608,8 @@ sph_status scene_finalize(scene *s, sph_error *err)
             return st;
     derive_lengths(s, pv);
     if ((st = scene_shapes_finalize(s, err))) /* shapes: geometry.shapes, solids */
+        return st;
+    if ((st = scene_motions_finalize(s, err))) /* motion: boundary.motions and their tables */
         return st;
     if ((st = check_obstacles_have_particles(s, pv, err)) || (st = check_probes(s, pv, err)))
         return st;

@@ -266,6 +266,61 @@ const list_def solid_list = {LIST_SOLIDS, "solid", solid_keys, NKEYS(solid_keys)
 _Static_assert(NKEYS(shape_keys) <= MAX_ITEM_KEYS && NKEYS(block_keys) <= MAX_ITEM_KEYS,
                "keys.h: MAX_ITEM_KEYS");
 
+/* motion: boundary.motions items (scene/motion.c evaluates them, scene/check.c checks them). */
+static const char *const motion_kind_names[] = {"sine", "ramp", "table", NULL};
+_Static_assert(sizeof motion_kind_names / sizeof motion_kind_names[0] == MOTION_KIND_COUNT + 1,
+               "motion kinds");
+
+static const key_def motion_keys[] = {
+    {.path = "obstacle", .type = KT_INT, .def = "-1", GE(-1), LT(SCENE_MAX_ITEMS),
+     .doc = "index of the moving box in boundary.obstacles (0 = the first); -1 = none (give "
+            "exactly one of obstacle and solid)",
+     AT(scene_motion, obstacle)},
+    {.path = "solid", .type = KT_INT, .def = "-1", GE(-1), LT(SCENE_MAX_ITEMS),
+     .doc = "index of the moving solid in boundary.solids; -1 = none", AT(scene_motion, solid)},
+    {.path = "kind", .type = KT_ENUM, .flags = KF_REQ, .names = motion_kind_names,
+     .names_what = "motion kind",
+     .doc = "sine: d = amplitude (sin(2 pi frequency s + phase) - sin phase), theta likewise "
+            "with angle_amplitude; ramp: velocity and angular_speed reached linearly over "
+            "ramp_time; table: rows t, x, y[, z][, angle] of `file`, linear between rows "
+            "(s = t - start; at rest before start)",
+     AT(scene_motion, kind)},
+    {.path = "start", .type = KT_DOUBLE, .def = "0", GE(0), .unit = "s",
+     .doc = "time the motion starts", AT(scene_motion, start)},
+    {.path = "amplitude", .type = KT_VEC, ZERO_VEC, .unit = "m",
+     .doc = "sine: displacement amplitude (a piston's stroke is twice it)",
+     AT(scene_motion, amplitude)},
+    {.path = "angle_amplitude", .type = KT_DOUBLE, .def = "0", GE(-1.5), LE(1.5),
+     .unit = "rad", .doc = "sine: rotation amplitude about pivot (a flap)",
+     AT(scene_motion, angle_amplitude)},
+    {.path = "velocity", .type = KT_VEC, ZERO_VEC, .unit = "m/s",
+     .doc = "ramp: the velocity reached after ramp_time", AT(scene_motion, velocity)},
+    {.path = "angular_speed", .type = KT_DOUBLE, .def = "0", GE(-1e3), LE(1e3), .unit = "rad/s",
+     .doc = "ramp: the angular speed about pivot reached after ramp_time",
+     AT(scene_motion, angular_speed)},
+    {.path = "frequency", .type = KT_DOUBLE, .def = "0", GE(0), LE(1e4), .unit = "Hz",
+     .doc = "sine: the frequency (> 0 for a sine)", AT(scene_motion, frequency)},
+    {.path = "phase", .type = KT_DOUBLE, .def = "0", GE(-7), LE(7), .unit = "rad",
+     .doc = "sine: the phase at start", AT(scene_motion, phase)},
+    {.path = "ramp_time", .type = KT_DOUBLE, .def = "0", GE(0), .unit = "s",
+     .doc = "ramp: the time to full speed (> 0 for a ramp)", AT(scene_motion, ramp_time)},
+    {.path = "pivot", .type = KT_VEC, ZERO_VEC, .unit = "m",
+     .doc = "the point the rotation is about (a flap's hinge), in the built position",
+     AT(scene_motion, pivot)},
+    {.path = "axis", .type = KT_VEC, .def = "[0, 0, 1]", .def2 = "[0, 0]", .def_doc = "z",
+     .unit = "1", .doc = "3D: the rotation axis (normalised on load); 2D: ignored (z)",
+     AT(scene_motion, axis)},
+    {.path = "file", .type = KT_STRING, .def = "\"\"", .def_doc = "\"\"",
+     .doc = "table: CSV of t, x, y[, z][, angle] rows (s, m, rad; t increasing, from 0 at "
+            "start, displacements from the built position), relative to the scene file; a "
+            "header line is allowed",
+     AT(scene_motion, file)},
+};
+_Static_assert(NKEYS(motion_keys) <= MAX_ITEM_KEYS, "keys.h: MAX_ITEM_KEYS");
+const list_def motion_list = {LIST_MOTIONS, "motion", motion_keys, NKEYS(motion_keys),
+                              offsetof(scene, motions), offsetof(scene, nmotions),
+                              sizeof(scene_motion)};
+
 /* The order here is the order of the dump and of the README. */
 const section_def sections[] = {
     {"scene", "identity and dimension"},
@@ -557,6 +612,12 @@ const key_def top_keys[] = {
      .doc = "solids, each {shape, restitution}: fluid particles collide with their surface "
             "(every scheme) and, with boundary.particles, wall particles fill them to the "
             "wall-layer depth below their surface; fluid lattice points inside are left out"},
+    /* motion: prescribed motion of obstacles and solids (the item table follows) */
+    {.path = "boundary.motions", .type = KT_LIST, .list = &motion_list,
+     .doc = "prescribed motions, each {obstacle or solid, kind, ...}: the body's wall particles "
+            "(and, under the graphics scheme, its collision surface) are set from the motion at "
+            "every stage time: x = pivot + R(theta) (x0 - pivot) + d; piston and flap wave "
+            "makers, moving paddles"},
 };
 _Static_assert(sizeof top_keys / sizeof top_keys[0] == N_TOP, "keys.h: N_TOP");
 

@@ -81,9 +81,10 @@ typedef struct section_def {
 } section_def;
 
 enum { LIST_PLANES, LIST_BLOCKS, LIST_EMITTERS, LIST_FORCES, LIST_OBSTACLES, LIST_INLETS,
-       LIST_OUTLETS, LIST_PROBES, LIST_SHAPES, LIST_SOLIDS, N_LISTS };
+       LIST_OUTLETS, LIST_PROBES, LIST_SHAPES, LIST_SOLIDS,
+       LIST_MOTIONS /* motion */, N_LISTS };
 #define MAX_ITEM_KEYS 16
-#define N_TOP 75
+#define N_TOP 76
 #define N_SECTIONS 16
 
 /* Keys grouped by section in the order of sections[], the order of the dump and README. */
@@ -92,6 +93,7 @@ extern const section_def sections[];
 extern const list_def plane_list, block_list, emitter_list, force_list, obstacle_list;
 extern const list_def inlet_list, outlet_list, probe_list;
 extern const list_def shape_list, solid_list; /* shapes */
+extern const list_def motion_list;            /* motion */
 extern const char *const shape_type_names[];
 
 /* Enum names as the YAML spells them, indexed by the enum, NULL-terminated. */

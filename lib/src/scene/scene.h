@@ -171,6 +171,39 @@ typedef struct scene_solid {
     int shape_index;    /* not a key */
 } scene_solid;
 
+/* motion: boundary.motions items, the prescribed motion of an obstacle or a solid (scene/motion.h
+ * evaluates it). Displacement d(t) and angle theta(t) about `pivot` from a time function; the
+ * body's points move as x(t) = pivot + R(theta) (x0 - pivot) + d. */
+typedef enum scene_motion_kind {
+    MOTION_SINE = 0, /* "sine": d = amplitude (sin(w s + phase) - sin phase), w = 2 pi frequency */
+    MOTION_RAMP,     /* "ramp": velocity min(1, s / ramp_time) velocity (and angular_speed) */
+    MOTION_TABLE,    /* "table": t, x, y[, z][, angle] rows of a CSV file, linear between rows */
+    MOTION_KIND_COUNT
+} scene_motion_kind;
+
+#define SCENE_MAX_MOTION_ROWS 100000 /* rows of one motion table */
+
+typedef struct scene_motion_table { /* a motion table read by scene_finalize (owned) */
+    int n, cols;                     /* rows; columns after t (dim, or dim + 1 with angle) */
+    double *t, *d, *angle;           /* n times; n x 3 displacements; n angles (or NULL) */
+} scene_motion_table;
+
+typedef struct scene_motion {
+    int obstacle;            /* index into boundary.obstacles, or -1 */
+    int solid;               /* index into boundary.solids, or -1 */
+    int kind;                /* scene_motion_kind */
+    double start;            /* s: at rest at its built place before */
+    double amplitude[3];     /* sine: m */
+    double angle_amplitude;  /* sine: rad, about pivot (2D: about z; 3D: about axis) */
+    double velocity[3];      /* ramp: m/s */
+    double angular_speed;    /* ramp: rad/s */
+    double frequency, phase, ramp_time; /* Hz, rad, s */
+    double pivot[3];         /* m */
+    double axis[3];          /* 3D rotation axis, unit after validation */
+    char file[256];          /* table: CSV path relative to the scene file */
+    scene_motion_table *table; /* not a key: the table read (owned), NULL = none */
+} scene_motion;
+
 typedef struct scene {
     /* identity */
     char name[128];  /* scene.name: output file stem; [A-Za-z0-9_-] only */
@@ -289,6 +322,10 @@ typedef struct scene {
     int initial_velocity;     /* fluid.initial_velocity: SCENE_INITIAL_* */
     double initial_amplitude; /* fluid.initial_amplitude U, m/s */
     double laminar_nu;        /* scheme.laminar_viscosity: Morris' viscosity nu, m^2/s */
+
+    /* motion: prescribed motion of obstacles and solids (boundary.motions; scene/motion.h) */
+    int nmotions;
+    scene_motion motions[SCENE_MAX_ITEMS];
 
     void *priv; /* parser-private: per-key provenance for scene_dump (owned) */
 } scene;

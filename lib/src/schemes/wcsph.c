@@ -45,6 +45,7 @@ typedef struct wcsph_wall_ctx {
     double tait_b, rho0, gamma;
     const double *v;
     double *vwall; /* the no-slip wall velocity, NULL without the laminar viscosity */
+    const double *awall; /* motion: the moving walls' acceleration, NULL without motions */
 } wcsph_wall_ctx;
 
 typedef struct wcsph_kick_ctx {
@@ -151,7 +152,8 @@ static void wcsph_wall_pressure(sph_sim *sim)
                         fields_data(r, sim->f.rho), fields_data(r, sim->f.p),
                         sim->model.kd, {0, 0, 0}, tait_b(sim), sim->sc.rest_density,
                         sim->sc.eos_gamma, fields_data(r, sim->f.vel),
-                        sim->f.vwall >= 0 ? fields_data(r, sim->f.vwall) : NULL};
+                        sim->f.vwall >= 0 ? fields_data(r, sim->f.vwall) : NULL,
+                        sim->motion.f_accel >= 0 ? fields_data(r, sim->motion.f_accel) : NULL};
     for (int q = 0; q < 3; q++)
         c.fext[q] = sim->model.fext[q];
     const size_t lo = sim->dc.cell_lo, hi = sim->dc.cell_hi;

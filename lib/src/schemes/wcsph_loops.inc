@@ -135,7 +135,8 @@ static void NB(wcsph_forces_cell)(const wcsph_force_ctx *ctx, const nbr_cell *ce
 #include "physics/neighbour_loop.inc"
 
 /* Adami walls: p_w = (sum_f p_f W + (g - a_w) . sum_f rho_f (x_w - x_f) W) / sum_f W over the
- * fluid neighbours f of each owned wall particle w (a_w = 0: walls are fixed), clamped at 0
+ * fluid neighbours f of each owned wall particle w (a_w = 0 for fixed walls, a moving
+ * body's acceleration at the wall under boundary.motions), clamped at 0
  * so that a wall never pulls the fluid; rho_w from the Tait EOS inverted. A wall with no
  * fluid neighbour gets p = 0, rho = rho_0. */
 static void NB(wcsph_wall_cell)(const wcsph_wall_ctx *ctx, const nbr_cell *cell, nbr_buf *b)
@@ -190,14 +191,16 @@ static void NB(wcsph_wall_cell)(const wcsph_wall_ctx *ctx, const nbr_cell *cell,
                 sv[a] += v[(size_t)j * DIM + a] * w;
         }
         /* Adami's no-slip: the wall velocity 2 v_wall - (the fluid's, extrapolated), with
-         * v_wall = 0 (fixed walls) */
+         * v_wall = 0 (fixed walls) or the moving wall's own (motion) */
+        const double *aw = ctx->awall ? ctx->awall + (size_t)i * DIM : NULL;
         for (int a = 0; a < DIM && vw; a++)
-            vw[(size_t)i * DIM + a] = sw > 0.0 ? -sv[a] / sw : 0.0;
+            vw[(size_t)i * DIM + a] = sw > 0.0 ? (aw ? 2.0 * v[(size_t)i * DIM + a] : 0.0) - sv[a] / sw
+                                               : (aw ? v[(size_t)i * DIM + a] : 0.0);
         double pw = 0.0;
         if (sw > 0.0) {
             double gs = 0.0;
-            for (int a = 0; a < DIM; a++)
-                gs += gv[a] * sr[a];
+            for (int a = 0; a < DIM; a++) /* (g - a_w) . sum rho_f (x_w - x_f) W */
+                gs += (aw ? gv[a] - aw[a] : gv[a]) * sr[a];
             pw = (sp + gs) / sw;
         }
         if (!(pw > 0.0))

@@ -2,13 +2,63 @@
 #include "step/boundary.h"
 
 #include "base/exact_sum.h"
+#include "scene/motion.h"
 #include "step/energy.h"
 
 #include <stdlib.h>
 #include <string.h>
 
-/* All walls on one particle; returns 1 if any wall acted. */
-static int boundary_particle(const sph_sim *sim, double *x, double *v, double *vh)
+/* motion: the collision with a moving solid, in its frame: x taken to the body's built
+ * frame, put back on the surface there, the velocity relative to the surface's reflected;
+ * *work gets m (v' - v) . v_surface (the work the solid does on the particle). Returns 1 if
+ * the solid acted. */
+static int moving_collision(const sph_sim *sim, int shp, const motion_state *ms, double lambda,
+                            double m, double *x, double *v, double *vh, double *work)
+{
+    const int dim = sim->sc.dim;
+    int hit = 0;
+    for (int pass = 0; pass < 4; pass++) {
+        double xw[3] = {0, 0, 0}, p[3], q[3] = {0, 0, 0}, nb[3] = {0, 0, 0};
+        for (int k = 0; k < dim; k++)
+            xw[k] = x[k];
+        motion_to_body(ms, xw, p);
+        if (dim == 2)
+            p[2] = 0.0;
+        if (!geom_inside(sim->sc.geom, shp, p) || !(geom_distance(sim->sc.geom, shp, p, q, nb) < 0.0))
+            break;
+        double xs[3], vs[3], n[3] = {0, 0, 0};
+        motion_point(ms, q, xs, vs, NULL);
+        for (int i = 0; i < 3; i++)
+            for (int k = 0; k < 3; k++)
+                n[i] += ms->R[i][k] * nb[k];
+        for (int k = 0; k < dim; k++)
+            x[k] = xs[k];
+        double vr[3] = {0, 0, 0};
+        for (int k = 0; k < dim; k++)
+            vr[k] = v[k] - vs[k];
+        boundary_reflect(dim, vr, n, lambda);
+        for (int k = 0; k < dim; k++) {
+            const double vn = vr[k] + vs[k];
+            *work += m * (vn - v[k]) * vs[k];
+            v[k] = vn;
+        }
+        if (vh) {
+            for (int k = 0; k < dim; k++)
+                vr[k] = vh[k] - vs[k];
+            boundary_reflect(dim, vr, n, lambda);
+            for (int k = 0; k < dim; k++)
+                vh[k] = vr[k] + vs[k];
+        }
+        hit = 1;
+    }
+    return hit;
+}
+
+/* All walls on one particle; returns 1 if any wall acted. ms: the motions' states (NULL
+ * without boundary.motions), m and *work: the particle's mass and the moving solids' work
+ * on it. */
+static int boundary_particle(const sph_sim *sim, double *x, double *v, double *vh,
+                             const motion_state *ms, double m, double *work)
 {
     const scene *sc = &sim->sc;
     const int dim = sc->dim;
@@ -52,6 +102,11 @@ static int boundary_particle(const sph_sim *sim, double *x, double *v, double *v
      * lie inside another of its children: a few more passes settle it. */
     for (int o = 0; o < sc->nsolids; o++) {
         const int shp = sc->solids[o].shape_index;
+        const int mk = ms ? motion_of(sc, -1, o) : -1;
+        if (mk >= 0) { /* motion */
+            hit |= moving_collision(sim, shp, &ms[mk], sc->solids[o].restitution, m, x, v, vh, work);
+            continue;
+        }
         for (int pass = 0; pass < 4; pass++) {
             double p[3] = {0, 0, 0}, n[3] = {0, 0, 0}, xx[3] = {0, 0, 0};
             for (int k = 0; k < dim; k++)
@@ -80,15 +135,36 @@ double boundary_apply(sph_sim *sim)
     double *loss = sim->reg.scratch; /* one double per particle fits: scratch >= n * 8 */
     /* Wall particles sit outside the domain on purpose and never move. */
     const uint8_t *wall = sim->f.wall >= 0 ? fields_data(&sim->reg, sim->f.wall) : NULL;
+    /* motion: the moving solids' surfaces at the step's end, and their work */
+    const scene *sc = &sim->sc;
+    motion_state ms[SCENE_MAX_ITEMS];
+    double *work = NULL;
+    const int moving = sc->nmotions > 0 && sc->nsolids > 0;
+    if (moving) {
+        for (int k = 0; k < sc->nmotions; k++)
+            motion_eval(&sc->motions[k], sim->clock.time + sim->clock.dt, &ms[k]);
+        work = calloc(n ? n : 1, sizeof *work);
+    }
+    const double *mass = fields_data(&sim->reg, sim->f.mass);
 #pragma omp parallel for schedule(static) if(n >= SPH_PAR_MIN)
     for (size_t i = 0; i < n; i++) {
         double *xi = x + i * (size_t)dim, *vi = v + i * (size_t)dim;
         loss[i] = 0.0;
         if (wall && wall[i])
             continue;
-        double before = energy_particle(sim, i, vi);
-        if (boundary_particle(sim, xi, vi, vh ? vh + i * (size_t)dim : NULL))
+        double before = energy_particle(sim, i, vi), wi = 0.0;
+        if (boundary_particle(sim, xi, vi, vh ? vh + i * (size_t)dim : NULL, work ? ms : NULL,
+                              mass[i], &wi)) {
             loss[i] = before - energy_particle(sim, i, vi);
+            if (work) { /* E' - E = work - loss */
+                loss[i] += wi;
+                work[i] = wi;
+            }
+        }
+    }
+    if (moving) { /* collective: every rank sums, even one short of memory (no terms) */
+        sim->motion.work += exact_sum(work, work ? n : 0);
+        free(work);
     }
     return exact_sum(loss, n);
 }

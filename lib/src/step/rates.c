@@ -4,6 +4,7 @@
 #include "base/comm.h"
 #include "physics/density.h"
 #include "schemes/scheme.h"
+#include "step/moving.h"
 
 /* Sort + bin, then (with several ranks) migration, load balance and the halo. */
 static sph_status prepare(sph_sim *sim)
@@ -121,6 +122,10 @@ sph_status rates_observe(sph_sim *sim, sph_status (*fn)(sph_sim *sim, void *ctx)
 
 sph_status rates_compute(sph_sim *sim)
 {
+    /* motion: the moving walls at this evaluation's time; their power at the step's first */
+    const int moving = sim->sc.nmotions > 0;
+    if (moving)
+        moving_apply(sim, sim->motion.stage_time);
     sph_status st = density_stage(sim);
     if (st == SPH_OK) {
         double t0 = now_seconds();
@@ -140,6 +145,10 @@ sph_status rates_compute(sph_sim *sim)
                 st = agree_passes(sim);
             }
         }
+    }
+    if (st == SPH_OK && moving && sim->motion.stage_time == sim->clock.time) {
+        moving_power(sim);
+        st = agree_passes(sim);
     }
     decomp_halo_strip(&sim->dc);
     return st;
