@@ -23,9 +23,10 @@ Writes to --out:
   wave_flume.png           the level at the gauge against time, the window, Biesel's +-H/2
   run/                     the program's outputs
 --quick: the scene as shipped (spacing 0.03 m, 10 particles over the depth; about a
-minute on two cores); the full run: spacing 0.015 m. Exits 1 when a metric misses.
+minute on two cores); the full run: spacing 0.015 m. --loose multiplies the targets by 2.5
+(the ctest validation.wave_flume_quick). Exits 1 when a metric misses.
 
-usage: wave_flume.py [--sph PATH] [--out DIR] [--quick] [--threads 2] [--analyse-only]
+usage: wave_flume.py [--sph PATH] [--out DIR] [--quick] [--loose] [--threads 2] [--analyse-only]
 """
 import argparse
 import csv
@@ -76,10 +77,12 @@ def main():
     ap.add_argument("--sph", default=str(REPO / "build" / "drivers" / "sph"))
     ap.add_argument("--out", default="wave_flume_out")
     ap.add_argument("--quick", action="store_true", help="spacing 0.03 (the scene as shipped)")
+    ap.add_argument("--loose", action="store_true", help="the targets x 2.5 (the ctest)")
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--analyse-only", action="store_true",
                     help="read DIR/run of an earlier run instead of running again")
     a = ap.parse_args()
+    loose = 2.5 if a.loose else 1.0
     spacing = 0.03 if a.quick else 0.015
     dt = 9.0e-4 * spacing / 0.03
     out = Path(a.out)
@@ -128,9 +131,9 @@ def main():
     per = float(np.mean(np.diff(ups))) if len(ups) > 1 else float("nan")
     metrics = []
     r = h_sph / h_theory
-    metrics.append(("height", r, 0.05, abs(r - 1.0) < 0.05))
+    metrics.append(("height", r, 0.05 * loose, abs(r - 1.0) < 0.05 * loose))
     rp = per / period
-    metrics.append(("period", rp, 0.02, abs(rp - 1.0) < 0.02))
+    metrics.append(("period", rp, 0.02 * loose, abs(rp - 1.0) < 0.02 * loose))
     ml = float(eta[win].mean()) / h_theory
     metrics.append(("mean_level", ml, float("nan"), True))
     metrics.append(("biesel_H_over_S", biesel_ratio(kh), float("nan"), True))

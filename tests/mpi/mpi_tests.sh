@@ -75,6 +75,13 @@ equivalence_open)
     equivalence open "$scenes/channel_inflow_2d.yaml" 2000 --set decomposition.axis=x \
         --set decomposition.balance_interval=50
     ;;
+equivalence_motion)
+    # motion: the flume's piston driven by a ramp to 2 m/s along x (the slab axis), so its
+    # wall particles migrate across slab boundaries; the solid_work column agrees too.
+    equivalence motion "$scenes/wave_flume_2d.yaml" 700 --set decomposition.axis=x \
+        --set decomposition.balance_interval=7 --set boundary.motions.0.kind=ramp \
+        --set "boundary.motions.0.velocity=[2, 0]" --set boundary.motions.0.ramp_time=0.1
+    ;;
 equivalence_shapes_2d)
     # Shapes: a disc solid's wall particles (Adami) on the slab boundaries.
     equivalence shapes_2d "$scenes/cylinder_in_tank_2d.yaml" 200 --set decomposition.axis=x \

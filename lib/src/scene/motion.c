@@ -203,7 +203,7 @@ static sph_status read_table(scene *s, int k, const char *path, sph_error *err)
     scene_motion *m = &s->motions[k];
     FILE *fp = fopen(path, "r");
     if (!fp)
-        return fail_motion(s, k, "file", err, "cannot open '%s': %s", path, strerror(errno));
+        return err_set(err, SPH_ERR_INPUT, "cannot open '%s': %s", path, strerror(errno));
     scene_motion_table *tb = calloc(1, sizeof *tb);
     int cap = 0, lineno = 0, seen = 0;
     char line[1024];
@@ -339,6 +339,9 @@ sph_status scene_motions_finalize(scene *s, sph_error *err)
     sph_status st;
     for (int k = 0; k < s->nmotions; k++) {
         scene_motion *m = &s->motions[k];
+        if (s->nperiodic > 0)
+            return fail_motion(s, k, "kind", err,
+                               "moving bodies are not supported with domain.periodic");
         if ((m->obstacle >= 0) == (m->solid >= 0))
             return fail_motion(s, k, m->solid >= 0 ? "solid" : "obstacle", err,
                                "give exactly one of obstacle and solid (obstacle %d, solid %d)",
@@ -383,8 +386,13 @@ sph_status scene_motions_finalize(scene *s, sph_error *err)
                 snprintf(path, sizeof path, "%s", m->file);
             else
                 snprintf(path, sizeof path, "%.*s/%s", (int)(slash - s->file), s->file, m->file);
-            if ((st = read_table(s, k, path, err)) != SPH_OK)
-                return st;
+            if ((st = read_table(s, k, path, err)) != SPH_OK) {
+                if (st != SPH_ERR_INPUT)
+                    return st;
+                char what[SPH_ERRMSG_LEN]; /* the CSV's FILE:LINE, after the scene's */
+                snprintf(what, sizeof what, "%s", err->msg);
+                return fail_motion(s, k, "file", err, "%s", what);
+            }
         }
     }
     return SPH_OK;

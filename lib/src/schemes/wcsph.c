@@ -34,6 +34,8 @@ typedef struct wcsph_force_ctx {
     int use_visc, use_xsph, use_e, use_surf, cont, dyn_walls, wend, have_mask;
     double lam_nu; /* scheme.laminar_viscosity */
     int use_lam;
+    int wall_heat; /* motion: the fluid takes the whole heat of its wall pairs (a scene with
+                      boundary.motions) */
 } wcsph_force_ctx;
 
 typedef struct wcsph_wall_ctx {
@@ -212,6 +214,7 @@ static void wcsph_forces(sph_sim *sim)
     c.have_mask = sim->mask_valid && md->kd.support2 == c.s2;
     c.lam_nu = sim->sc.laminar_nu;
     c.use_lam = sim->sc.use_viscosity && sim->sc.laminar_nu > 0.0;
+    c.wall_heat = sim->motion.f_body >= 0;
     const size_t lo = sim->dc.cell_lo, hi = sim->dc.cell_hi;
     sim->pass_failed |= sim->sc.dim == 2 ? wcsph_forces_loop_2d(&sim->grid, lo, hi, r->n, &c)
                                          : wcsph_forces_loop_3d(&sim->grid, lo, hi, r->n, &c);

@@ -104,8 +104,13 @@ static void NB(wcsph_forces_cell)(const wcsph_force_ctx *ctx, const nbr_cell *ce
                 for (int a = 0; a < DIM; a++)
                     sx[a] += fx * (vi[a] - vj[a]);
             }
-            if (use_e)
-                dei += phys_wc_energy(m[j], pri, pr[j], pij, vdx, dwr);
+            if (use_e) {
+                /* motion: a rigid wall holds no internal energy, so with moving solids the
+                 * fluid takes the whole pair's share; the pair's energy change is then
+                 * exactly the wall's work F . v_w (docs/METHOD.md, moving solids) */
+                const double eij = phys_wc_energy(m[j], pri, pr[j], pij, vdx, dwr);
+                dei += ctx->wall_heat && wall && wall[j] ? 2.0 * eij : eij;
+            }
             if (use_surf) {
                 ci += vol[j] * kernel_w(&kc, r2);
                 const double dwc = kernel_dwdr(&kc, rr) / rr;

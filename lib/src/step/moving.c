@@ -16,7 +16,7 @@ int moving_register_fields(sph_sim *sim)
     if (sc->nmotions == 0 || !sim->model.walls)
         return 1;
     const unsigned st = FIELD_SORT | FIELD_RESTART;
-    if ((mo->f_body = fields_add(&sim->reg, "motion_body", "1", FIELD_U8, 1, st)) < 0 ||
+    if ((mo->f_body = fields_add(&sim->reg, "motion_body", "1", FIELD_U8, 1, st | FIELD_HALO)) < 0 ||
         (mo->f_ref = fields_add(&sim->reg, "motion_ref", "m", FIELD_F64, sc->dim, st)) < 0)
         return 0;
     if (sim->model.adami &&
