@@ -23,7 +23,7 @@ Writes to --out:
   wave_flume.png           the level at the gauge against time, the window, Biesel's +-H/2
   run/                     the program's outputs
 --quick: the scene as shipped (spacing 0.03 m, 10 particles over the depth; about a
-minute on two cores); the full run: spacing 0.015 m. --loose multiplies the targets by 2.5
+minute on two cores); the full run: spacing 0.02 m (15 particles over the depth). --loose multiplies the targets by 2.5
 (the ctest validation.wave_flume_quick). Exits 1 when a metric misses.
 
 usage: wave_flume.py [--sph PATH] [--out DIR] [--quick] [--loose] [--threads 2] [--analyse-only]
@@ -83,7 +83,7 @@ def main():
                     help="read DIR/run of an earlier run instead of running again")
     a = ap.parse_args()
     loose = 2.5 if a.loose else 1.0
-    spacing = 0.03 if a.quick else 0.015
+    spacing = 0.03 if a.quick else 0.02
     dt = 9.0e-4 * spacing / 0.03
     out = Path(a.out)
     run_dir = out / "run"

@@ -51,6 +51,15 @@ VARIANTS = [
     ("hydrostatic_tank_wcsph", "summation_rk4", ["scheme.density=summation",
                                                  "scheme.hydrostatic_start=false",
                                                  "integrator.name=rk4"]),
+    # motion: a flap (rotation about a hinge) at the stage times of rk4, and a piston with
+    # dynamic walls under the internal energy
+    ("wave_flume_2d", "flap_rk4", ["boundary.motions.0.kind=sine",
+                                   "boundary.motions.0.amplitude=[0, 0]",
+                                   "boundary.motions.0.angle_amplitude=0.2",
+                                   "boundary.motions.0.pivot=[0.18, 0]",
+                                   "integrator.name=rk4"]),
+    ("wave_flume_2d", "dynamic_energy", ["boundary.particles=dynamic",
+                                         "physics.internal_energy=true"]),
 ]
 # Columns of the energy log that describe the machine or the layout, not the state.
 CSV_SKIP = {"wall_seconds", "ranks", "imbalance"}
