@@ -324,6 +324,23 @@ TEST(Motion, SolidSlidingAlongItsSurfaceDoesNoWork)
     EXPECT_LT(slide.max_work, 1e-9 * lift.max_work) << "lift " << lift.max_work;
 }
 
+TEST(Motion, ABodyLeavingTheDomainStopsTheRunNamingItsMotion)
+{
+    Sim s;
+    ASSERT_EQ(s.start(with_motion(kPiston2D, "{obstacle: 0, kind: ramp, velocity: [0, 5], "
+                                             "ramp_time: 0.01}")),
+              SPH_OK)
+        << s.sim->err.msg;
+    sph_status st = SPH_OK;
+    for (int k = 0; k < 400 && st == SPH_OK; k++)
+        st = sph_sim_step(s.sim);
+    // lifted out of the water at 5 m/s: a support (0.075 m) above the domain in 0.03 s
+    EXPECT_EQ(st, SPH_ERR_INPUT);
+    EXPECT_NE(std::string(s.sim->err.msg).find("boundary.motions.0 has left the domain"),
+              std::string::npos)
+        << s.sim->err.msg;
+}
+
 TEST(Motion, TableInterpolatesAndBoundsItsRows)
 {
     const std::string d = make_temp_dir("motion_table");

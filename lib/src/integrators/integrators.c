@@ -35,6 +35,5 @@ sph_status integrator_step(sph_sim *sim)
         sim->clock.dt = left;
     if ((st = sim->integ->step(sim, sim->clock.dt)) != SPH_OK)
         return st;
-    moving_end_step(sim, sim->clock.dt); /* motion: the walls at the step's end */
-    return SPH_OK;
+    return moving_end_step(sim, sim->clock.dt); /* motion: the walls at the step's end */
 }

@@ -6,7 +6,8 @@
  * Invariants:
  * - One kernel (scheme.kernel) for every sum but the colour field's.
  * - Wall particles take the acceleration that cancels the body force and (Adami) no
- *   continuity rate: every integrator leaves them exactly at rest.
+ *   continuity rate: every integrator leaves them exactly at rest (a moving body's are then
+ *   set from its motion, step/moving).
  * - Every pass is a gather loop in (cell, id) order: bit-identical for any thread or rank
  *   count. */
 #include <math.h>

@@ -3,6 +3,7 @@
 
 #include <stdlib.h>
 
+#include "base/comm.h"
 #include "base/exact_sum.h"
 #include "scene/motion.h"
 #include "schemes/scheme.h"
@@ -110,10 +111,36 @@ void moving_power(sph_sim *sim)
     free(pw);
 }
 
-void moving_end_step(sph_sim *sim, double dt)
+sph_status moving_end_step(sph_sim *sim, double dt)
 {
     if (sim->sc.nmotions == 0)
-        return;
-    moving_apply(sim, sim->clock.time + dt);
+        return SPH_OK;
+    const double t = sim->clock.time + dt;
+    moving_apply(sim, t);
     sim->motion.work = sim->motion.power * dt;
+    if (sim->motion.f_body < 0)
+        return SPH_OK;
+    /* A moving body's wall particles stay within a kernel support of the domain (the grid's
+     * reach): one that leaves it is the scene's error, named with the motion. */
+    const scene *sc = &sim->sc;
+    const fields_registry *r = &sim->reg;
+    const uint8_t *body = fields_data(r, sim->motion.f_body);
+    const double *x = fields_data(r, sim->f.pos);
+    const double slack = sim->model.support;
+    const int dim = sc->dim;
+    long bad = -1;
+    for (size_t i = 0; i < r->n && bad < 0; i++)
+        for (int a = 0; body[i] && a < dim; a++) {
+            const double xa = x[i * (size_t)dim + a];
+            if (!(xa >= sc->domain.lo[a] - slack && xa <= sc->domain.hi[a] + slack))
+                bad = body[i] - 1;
+        }
+    sph_status st = SPH_OK;
+    if (bad >= 0)
+        st = err_set(&sim->err, SPH_ERR_INPUT,
+                     "%s: step %ld (t = %.6g s): the body moved by boundary.motions.%ld has "
+                     "left the domain (more than a kernel support outside it): keep its motion "
+                     "inside",
+                     sc->file, sim->clock.step, t, bad);
+    return comm_agree(st, &sim->err);
 }

@@ -29,8 +29,9 @@ void moving_apply(sph_sim *sim, double t);
  * fluid, -sum_w F_w . v_w (the scheme's wall_forces), into sim->motion.power. Collective. */
 void moving_power(sph_sim *sim);
 /* After the integrator's step of dt from sim->clock.time: the walls set at the step's end,
- * and the step's work power * dt. */
-void moving_end_step(sph_sim *sim, double dt);
+ * and the step's work power * dt. A moving wall particle more than a kernel support outside
+ * the domain is an error (SPH_ERR_INPUT naming the motion), agreed over ranks. */
+sph_status moving_end_step(sph_sim *sim, double dt);
 
 #ifdef __cplusplus
 }
