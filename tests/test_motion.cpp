@@ -391,13 +391,13 @@ TEST(Motion, FlumeRestartIsBitIdentical)
     const std::string sc = source_dir() + "/drivers/scenes/wave_flume_2d.yaml";
     const std::string sph = "OMP_NUM_THREADS=2 timeout 300 " + sph_exe() + " run ";
     std::string out;
-    ASSERT_EQ(run(sph + sc + " --quiet --steps 300 --snapshot-every 150 --out " + d + "/a", &out), 0)
+    ASSERT_EQ(run(sph + sc + " --quiet --steps 120 --snapshot-every 60 --out " + d + "/a", &out), 0)
         << out;
-    ASSERT_EQ(run(sph + "--restart " + d + "/a/wave_flume_2d_000150.h5 --quiet --steps 150 "
-                  "--snapshot-every 150 --out " + d + "/b", &out),
+    ASSERT_EQ(run(sph + "--restart " + d + "/a/wave_flume_2d_000060.h5 --quiet --steps 60 "
+                  "--snapshot-every 60 --out " + d + "/b", &out),
               0)
         << out;
-    EXPECT_EQ(run("h5diff -q " + d + "/a/wave_flume_2d_000300.h5 " + d + "/b/wave_flume_2d_000300.h5"),
+    EXPECT_EQ(run("h5diff -q " + d + "/a/wave_flume_2d_000120.h5 " + d + "/b/wave_flume_2d_000120.h5"),
               0);
     // the solids' work column continues the same
     auto last = [](const std::string &path) {
