@@ -2,6 +2,7 @@
 #include "scene/motion.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -386,7 +387,18 @@ sph_status scene_motions_finalize(scene *s, sph_error *err)
                 snprintf(path, sizeof path, "%s", m->file);
             else
                 snprintf(path, sizeof path, "%.*s/%s", (int)(slash - s->file), s->file, m->file);
-            if ((st = read_table(s, k, path, err)) != SPH_OK) {
+            /* The key keeps the absolute path (as an STL shape's does): the resolved scene
+             * (a snapshot's) then finds the table wherever it is read from. */
+            char full[PATH_MAX];
+            if (!realpath(path, full))
+                return fail_motion(s, k, "file", err, "cannot open '%s': %s", path,
+                                   strerror(errno));
+            if (strlen(full) >= sizeof m->file)
+                return fail_motion(s, k, "file", err,
+                                   "the table's absolute path '%s' is longer than %zu characters",
+                                   full, sizeof m->file - 1);
+            memcpy(m->file, full, strlen(full) + 1);
+            if ((st = read_table(s, k, full, err)) != SPH_OK) {
                 if (st != SPH_ERR_INPUT)
                     return st;
                 char what[SPH_ERRMSG_LEN]; /* the CSV's FILE:LINE, after the scene's */
