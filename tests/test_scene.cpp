@@ -334,9 +334,10 @@ TEST(SceneShipped, EveryShippedSceneParsesFinalizesAndIsSized)
         EXPECT_EQ(std::string(s.name) + ".yaml", f);
         double n = particle_estimate(s), steps = s.t_end / s.dt;
         EXPECT_GT(n, 0.0);
-        // The 2D validation scenes (dam breaks, hydrostatic tanks) may take longer; the rest
-        // run in seconds.
-        const bool validation = f.rfind("dam_break_2d", 0) == 0 || f.rfind("hydrostatic", 0) == 0;
+        // The 2D validation scenes (dam breaks, hydrostatic tanks, the wave flume) may take
+        // longer; the rest run in seconds.
+        const bool validation = f.rfind("dam_break_2d", 0) == 0 || f.rfind("hydrostatic", 0) == 0 ||
+                                f == "wave_flume_2d.yaml";
         if (s.dim == 2 && !validation) {
             EXPECT_LT(n * steps, 1e7) << "2D scenes other than dam_break_2d must stay cheap";
         }

@@ -1,4 +1,4 @@
-# expect: bad_motion_periodic.yaml:19: key 'boundary.motions.0.kind': not supported with domain.periodic
+# expect: bad_motion_periodic.yaml:19: key 'boundary.motions.0.kind': moving bodies are not supported with domain.periodic
 scene:
   name: bad
   dimension: 2
