@@ -51,8 +51,8 @@ add_test(NAME validation.cylinder_quick
   COMMAND ${SPH_PYTHON3} ${PROJECT_SOURCE_DIR}/bench/validation/cylinder.py --quick --loose
           --sph $<TARGET_FILE:sph_driver> --out ${CMAKE_CURRENT_BINARY_DIR}/cylinder_quick)
 set_tests_properties(validation.cylinder_quick PROPERTIES TIMEOUT 300)
-# motion: the piston wave flume (bench/validation/wave_flume.py --quick --loose, about a
-# minute on two cores): the wave height at the gauge within 12.5 % of Biesel's linear
+# motion: the piston wave flume (bench/validation/wave_flume.py --quick --loose, 100 s of
+# CPU; 4 to 8 minutes wall on the loaded 2-core VM): the wave height at the gauge within 12.5 % of Biesel's linear
 # wave-maker theory and the period within 5 % of the piston's (the full run's targets,
 # 5 % and 2 %, are in docs/RESULTS.md).
 add_test(NAME validation.wave_flume_quick

@@ -22,9 +22,9 @@ Writes to --out:
   wave_flume_summary.csv   case,metric,value,target,pass
   wave_flume.png           the level at the gauge against time, the window, Biesel's +-H/2
   run/                     the program's outputs
---quick: the scene as shipped (spacing 0.03 m, 10 particles over the depth; about a
-minute on two cores); the full run: spacing 0.02 m (15 particles over the depth). --loose multiplies the targets by 2.5
-(the ctest validation.wave_flume_quick). Exits 1 when a metric misses.
+--quick: the scene as shipped (spacing 0.03 m, 10 particles over the depth; 100 s of CPU);
+the full run: spacing 0.02 m (15 particles over the depth; 520 s of CPU). --loose
+multiplies the targets by 2.5 (the ctest validation.wave_flume_quick). Exits 1 when a metric misses.
 
 usage: wave_flume.py [--sph PATH] [--out DIR] [--quick] [--loose] [--threads 2] [--analyse-only]
 """

@@ -7,7 +7,7 @@
 # speed is 0.92 m/s) and their reflection from the far wall not before 9.5 s, so the run
 # ends at 9 s. bench/validation/wave_flume.py measures the height at the gauge against
 # Biesel's. Wendland C2, h = 1.5 spacings, continuity density with delta-SPH, c_0 = 12 m/s
-# (the piston moves at 0.13 m/s at most: Mach 0.01). 2000 fluid particles at spacing 0.03.
+# (the piston moves at 0.13 m/s at most: Mach 0.01). 2 000 fluid particles at spacing 0.03.
 scene:
   name: wave_flume_2d
   dimension: 2
