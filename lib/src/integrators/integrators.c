@@ -4,6 +4,7 @@
 
 #include "integrators/cfl.h"
 #include "schemes/scheme.h"
+#include "step/moving.h"
 #include "step/rates.h"
 
 extern const integrator_ops integrator_euler, integrator_modified_euler, integrator_midpoint,
@@ -23,6 +24,7 @@ const integrator_ops *integrator_for(scene_integrator id)
 
 sph_status integrator_step(sph_sim *sim)
 {
+    sim->motion.stage_time = sim->clock.time; /* motion: the first evaluation's time */
     sph_status st = rates_compute(sim);
     if (st != SPH_OK)
         return st;
@@ -32,8 +34,11 @@ sph_status integrator_step(sph_sim *sim)
     const double left = sim->sc.t_end - sim->clock.time;
     if (left > SIM_TIME_TOL * sim->clock.dt && sim->clock.dt > left)
         sim->clock.dt = left;
-    st = sim->integ->step(sim, sim->clock.dt);
-    if (st == SPH_OK && sim->scheme->shift) /* the scheme's position correction, if any */
+    if ((st = sim->integ->step(sim, sim->clock.dt)) != SPH_OK)
+        return st;
+    if ((st = moving_end_step(sim, sim->clock.dt)) != SPH_OK) /* motion: the walls at the step's end */
+        return st;
+    if (sim->scheme->shift) /* the scheme's position correction, if any */
         sim->scheme->shift(sim, sim->clock.dt);
     return st;
 }

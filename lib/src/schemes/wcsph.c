@@ -6,7 +6,8 @@
  * Invariants:
  * - One kernel (scheme.kernel) for every sum but the colour field's.
  * - Wall particles take the acceleration that cancels the body force and (Adami) no
- *   continuity rate: every integrator leaves them exactly at rest.
+ *   continuity rate: every integrator leaves them exactly at rest (a moving body's are then
+ *   set from its motion, step/moving).
  * - Every pass is a gather loop in (cell, id) order: bit-identical for any thread or rank
  *   count. */
 #include <math.h>
@@ -37,6 +38,8 @@ typedef struct wcsph_force_ctx {
     double lam_nu; /* scheme.laminar_viscosity */
     int use_lam;
     const double *rgrad; /* scheme.diffusion antuono: the renormalised density gradient */
+    int wall_heat; /* motion: the fluid takes the whole heat of its wall pairs (a scene with
+                      boundary.motions) */
 } wcsph_force_ctx;
 
 typedef struct wcsph_wall_ctx {
@@ -48,6 +51,7 @@ typedef struct wcsph_wall_ctx {
     double tait_b, rho0, gamma;
     const double *v;
     double *vwall; /* the no-slip wall velocity, NULL without the laminar viscosity */
+    const double *awall; /* motion: the moving walls' acceleration, NULL without motions */
 } wcsph_wall_ctx;
 
 typedef struct wcsph_kick_ctx {
@@ -158,7 +162,8 @@ static void wcsph_wall_pressure(sph_sim *sim)
                         fields_data(r, sim->f.rho), fields_data(r, sim->f.p),
                         sim->model.kd, {0, 0, 0}, tait_b(sim), sim->sc.rest_density,
                         sim->sc.eos_gamma, fields_data(r, sim->f.vel),
-                        sim->f.vwall >= 0 ? fields_data(r, sim->f.vwall) : NULL};
+                        sim->f.vwall >= 0 ? fields_data(r, sim->f.vwall) : NULL,
+                        sim->motion.f_accel >= 0 ? fields_data(r, sim->motion.f_accel) : NULL};
     for (int q = 0; q < 3; q++)
         c.fext[q] = sim->model.fext[q];
     const size_t lo = sim->dc.cell_lo, hi = sim->dc.cell_hi;
@@ -220,6 +225,7 @@ static void wcsph_forces(sph_sim *sim)
     /* the renormalisation pass first (scheme.diffusion antuono, scheme.shifting) */
     wcsph_renorm(sim);
     c.rgrad = cont && sim->f.rho_grad >= 0 ? fields_data(r, sim->f.rho_grad) : NULL;
+    c.wall_heat = sim->motion.f_body >= 0;
     const size_t lo = sim->dc.cell_lo, hi = sim->dc.cell_hi;
     sim->pass_failed |= sim->sc.dim == 2 ? wcsph_forces_loop_2d(&sim->grid, lo, hi, r->n, &c)
                                          : wcsph_forces_loop_3d(&sim->grid, lo, hi, r->n, &c);

@@ -113,8 +113,13 @@ static void NB(wcsph_forces_cell)(const wcsph_force_ctx *ctx, const nbr_cell *ce
                 for (int a = 0; a < DIM; a++)
                     sx[a] += fx * (vi[a] - vj[a]);
             }
-            if (use_e)
-                dei += phys_wc_energy(m[j], pri, pr[j], pij, vdx, dwr);
+            if (use_e) {
+                /* motion: a rigid wall holds no internal energy, so with moving solids the
+                 * fluid takes the whole pair's share; the pair's energy change is then
+                 * exactly the wall's work F . v_w (docs/METHOD.md, moving solids) */
+                const double eij = phys_wc_energy(m[j], pri, pr[j], pij, vdx, dwr);
+                dei += ctx->wall_heat && wall && wall[j] ? 2.0 * eij : eij;
+            }
             if (use_surf) {
                 ci += vol[j] * kernel_w(&kc, r2);
                 const double dwc = kernel_dwdr(&kc, rr) / rr;
@@ -144,7 +149,8 @@ static void NB(wcsph_forces_cell)(const wcsph_force_ctx *ctx, const nbr_cell *ce
 #include "physics/neighbour_loop.inc"
 
 /* Adami walls: p_w = (sum_f p_f W + (g - a_w) . sum_f rho_f (x_w - x_f) W) / sum_f W over the
- * fluid neighbours f of each owned wall particle w (a_w = 0: walls are fixed), clamped at 0
+ * fluid neighbours f of each owned wall particle w (a_w = 0 for fixed walls, a moving
+ * body's acceleration at the wall under boundary.motions), clamped at 0
  * so that a wall never pulls the fluid; rho_w from the Tait EOS inverted. A wall with no
  * fluid neighbour gets p = 0, rho = rho_0. */
 static void NB(wcsph_wall_cell)(const wcsph_wall_ctx *ctx, const nbr_cell *cell, nbr_buf *b)
@@ -199,14 +205,16 @@ static void NB(wcsph_wall_cell)(const wcsph_wall_ctx *ctx, const nbr_cell *cell,
                 sv[a] += v[(size_t)j * DIM + a] * w;
         }
         /* Adami's no-slip: the wall velocity 2 v_wall - (the fluid's, extrapolated), with
-         * v_wall = 0 (fixed walls) */
+         * v_wall = 0 (fixed walls) or the moving wall's own (motion) */
+        const double *aw = ctx->awall ? ctx->awall + (size_t)i * DIM : NULL;
         for (int a = 0; a < DIM && vw; a++)
-            vw[(size_t)i * DIM + a] = sw > 0.0 ? -sv[a] / sw : 0.0;
+            vw[(size_t)i * DIM + a] = sw > 0.0 ? (aw ? 2.0 * v[(size_t)i * DIM + a] : 0.0) - sv[a] / sw
+                                               : (aw ? v[(size_t)i * DIM + a] : 0.0);
         double pw = 0.0;
         if (sw > 0.0) {
             double gs = 0.0;
-            for (int a = 0; a < DIM; a++)
-                gs += gv[a] * sr[a];
+            for (int a = 0; a < DIM; a++) /* (g - a_w) . sum rho_f (x_w - x_f) W */
+                gs += (aw ? gv[a] - aw[a] : gv[a]) * sr[a];
             pw = (sp + gs) / sw;
         }
         if (!(pw > 0.0))
