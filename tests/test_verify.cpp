@@ -207,6 +207,16 @@ TEST_F(Verify, AnotherScenesFileIsRefusedNamingBothAndTheKey)
     EXPECT_NE(out.find("first differing key physics.xsph_eps (0.3 here, 0.4 in the snapshot)"),
               std::string::npos)
         << out;
+    // A key of a list item is named with the item's index.
+    const std::string moved = dir + "/block_in_box_moved.yaml";
+    ASSERT_EQ(run("sed 's/hi: \\[0.9, 1.1\\]/hi: [0.9, 1.0]/' " + scene("block_in_box") + " > " +
+                  moved),
+              0);
+    EXPECT_EQ(restart(snap, moved, &out), 2);
+    EXPECT_NE(out.find("first differing key fluid.blocks.0.hi ([0.9, 1] here, [0.9, 1.1] in the "
+                       "snapshot)"),
+              std::string::npos)
+        << out;
     // A 3D scene: the dimension.
     EXPECT_EQ(restart(snap, scene("dam_break_3d"), &out), 2);
     EXPECT_NE(out.find("snapshot is 2D, scene is 3D"), std::string::npos) << out;

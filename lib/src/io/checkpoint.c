@@ -338,18 +338,25 @@ static dump_line next_line(const char *p)
 
 /* The dotted key of a dump line ("fluid.blocks.lo"), from the keys of the lines above it
  * at smaller indentation (stack[d] for depth d, two spaces a level; "- " opens an item). */
-static void line_key(const dump_line *l, char stack[8][64], char *key, size_t cap)
+static void line_key(const dump_line *l, char stack[8][64], int item[8], char *key, size_t cap)
 {
     size_t ind = 0;
     while (ind < l->len && l->text[ind] == ' ')
         ind++;
     size_t k0 = ind;
-    if (k0 + 1 < l->len && l->text[k0] == '-' && l->text[k0 + 1] == ' ')
+    const int opens_item = k0 + 1 < l->len && l->text[k0] == '-' && l->text[k0 + 1] == ' ';
+    if (opens_item) /* an item of a list: its index is the path's element at its indentation */
         k0 += 2;
     size_t k1 = k0;
     while (k1 < l->len && l->text[k1] != ':')
         k1++;
     size_t depth = k0 / 2 < 8 ? k0 / 2 : 7;
+    for (size_t d = depth + 1; d < 8; d++)
+        item[d] = -1; /* a list under a later key counts its items afresh */
+    if (opens_item && depth > 0) {
+        item[depth - 1]++;
+        snprintf(stack[depth - 1], 64, "%d", item[depth - 1]);
+    }
     snprintf(stack[depth], 64, "%.*s", (int)(k1 - k0), l->text + k0);
     key[0] = '\0';
     size_t used = 0;
@@ -367,6 +374,7 @@ static sph_status check_restart_scene(sph_sim *sim, const char *path, const char
     if (!sim->out.resolved && !(sim->out.resolved = scene_dump(&sim->sc)))
         return err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory (restart)");
     char stack[8][64] = {{0}}, key[512];
+    int item[8] = {-1, -1, -1, -1, -1, -1, -1, -1};
     const char *p = sim->out.resolved, *q = stored;
     while (*p || *q) {
         if (*p == '#') {
@@ -374,7 +382,7 @@ static sph_status check_restart_scene(sph_sim *sim, const char *path, const char
             continue;
         }
         dump_line a = next_line(p), b = next_line(q);
-        line_key(*p ? &a : &b, stack, key, sizeof key);
+        line_key(*p ? &a : &b, stack, item, key, sizeof key);
         const int same = *p && *q && a.len == b.len && memcmp(a.text, b.text, a.len) == 0;
         const int from_set = a.comment && a.comment_len >= 3 && memmem(a.comment, a.comment_len,
                                                                        "set", 3) != NULL;

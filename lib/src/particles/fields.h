@@ -28,7 +28,7 @@ enum {
     FIELD_RESTART = 8u  /* needed (and read back) to continue a run bit-identically */
 };
 
-#define FIELDS_MAX 32
+#define FIELDS_MAX 64
 #define FIELDS_NAME_LEN 32
 
 typedef struct fields_desc {
