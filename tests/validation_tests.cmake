@@ -1,7 +1,7 @@
 # The quick runs of the validation scripts (bench/validation, --quick --check): the
 # Taylor-Green vortex and Poiseuille flow at coarse resolutions against the loose physical
-# bounds the scripts' --check names (Taylor-Green: the early decay rate within 10 %, the
-# decay rate over the run within 0.9 to 4 times the exact one, the error falling with the
+# bounds the scripts' --check names (Taylor-Green: the early decay rate and the decay rate
+# over the run within 10 % of the exact one, the error falling with the
 # spacing; Poiseuille: the centre velocity within 5 % of the series, growing monotonically,
 # a parabolic profile). The targets of the full runs (docs/RESULTS.md) are not asserted here.
 find_program(SPH_VALIDATION_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)

@@ -26,12 +26,14 @@ taylor_green_history.csv (per resolution and log line: t, E/E(0), exact), taylor
 run_N/ (the program's outputs, removed unless --keep). Prints the metrics last.
 --quick: N = 20, 30, 40 to t = 0.3 s (well under a minute). --check exits 1 unless the
 loose bounds the test suite asserts hold: every early decay rate within 10 % of the exact
-one, every decay rate over the run between 0.9 and 4 times it (the scheme's own dissipation
-adds to the viscous one once the lattice disorders: docs/RESULTS.md), and the finest run's
-velocity L2 error below the coarsest's.
+one and every decay rate over the run within 10 % of it (the shipped scene shifts its
+particles; without the shifting the lattice disorders and the run's rate is 1.7 to 3 times
+the exact one: docs/RESULTS.md), and the finest run's velocity L2 error below the
+coarsest's.
 
 --set KEY=VALUE (repeatable) passes a scene key to every run (a variant, e.g.
-scheme.shifting=sun2017); --name NAME names the output files in place of taylor_green.
+scheme.shifting=none, the scene without shifting); --name NAME names the output files in
+place of taylor_green.
 
 usage: taylor_green.py [--sph PATH] [--out DIR] [--quick] [--resolutions 25,50,100]
                        [--end-time T] [--threads 1] [--keep] [--check]
@@ -207,8 +209,8 @@ def main():
         bad = []
         for r in rs:
             q = r["rate"] / rate_exact
-            if not (0.9 <= q <= 4.0):
-                bad.append("N = %d: decay rate %.3g is not within 0.9 to 4 times %.3g"
+            if not abs(q - 1.0) <= 0.10:
+                bad.append("N = %d: decay rate %.3g is not within 10 %% of %.3g"
                            % (r["n"], r["rate"], rate_exact))
             if not abs(r["rate_early"] / rate_exact - 1.0) <= 0.10:
                 bad.append("N = %d: early decay rate %.3g is not within 10 %% of %.3g"

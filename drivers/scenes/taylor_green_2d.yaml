@@ -3,7 +3,9 @@
 # cos(2 pi y), U = 1 m/s, Re = U L / nu = 100 with Morris' laminar viscosity
 # (scheme.laminar_viscosity) and no artificial one. The velocity decays as
 # exp(-8 pi^2 nu t / L^2) (the kinetic energy at twice the rate);
-# bench/validation/taylor_green.py compares. 50 x 50 = 2500 particles.
+# bench/validation/taylor_green.py compares. 50 x 50 = 2500 particles. Particle shifting
+# (delta+, coefficient 3) keeps the lattice ordered: without it the decay runs 1.7 to 3
+# times too fast once the particles disorder (docs/RESULTS.md).
 scene:
   name: taylor_green_2d
   dimension: 2
@@ -29,6 +31,8 @@ scheme:
   artificial_viscosity: 0
   density: continuity
   delta: 0.1
+  shifting: sun2017
+  shifting_coefficient: 3
 kernel:
   h_factor: 1.5
 integrator:
