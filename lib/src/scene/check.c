@@ -56,6 +56,30 @@ sph_status scene_fail_key(const scene *s, const char *path, sph_error *err, cons
     return fail_at(s, pv && k >= 0 ? &pv->top[k] : NULL, path, err, "%s", what);
 }
 
+sph_status scene_fail_item(const scene *s, const list_def *L, const char *lpath, int k,
+                           const char *key, sph_error *err, const char *fmt, ...)
+{
+    char what[SPH_ERRMSG_LEN], path[160];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(what, sizeof what, fmt, ap);
+    va_end(ap);
+    if (key)
+        snprintf(path, sizeof path, "%s.%d.%s", lpath, k, key);
+    else
+        snprintf(path, sizeof path, "%s.%d", lpath, k);
+    const scene_priv *pv = s->priv;
+    const int j = key ? find_item_key(L, key) : -1;
+    prov pp = {SRC_FILE, 1}; /* no provenance (a scene made in code): the file's first line */
+    if (pv && j >= 0 && pv->item[L->id][k][j].src != SRC_DEFAULT)
+        pp = pv->item[L->id][k][j]; /* where the key was set */
+    else if (pv && pv->item_line[L->id][k] > 0)
+        pp = (prov){SRC_FILE, pv->item_line[L->id][k]}; /* a default: the item's line */
+    else if (pv)
+        pp.src = SRC_SET; /* an item made by --set */
+    return fail_at(s, &pp, path, err, "%s", what);
+}
+
 const char *scene_h_key(const scene *s)
 {
     const scene_priv *pv = s->priv;

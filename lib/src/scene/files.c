@@ -16,34 +16,6 @@ _Static_assert(SCENE_FILE_AUTO == (int)IO_PFILE_AUTO && SCENE_FILE_SPH == (int)I
                    SCENE_FILE_HDF5 == (int)IO_PFILE_HDF5 && SCENE_FILE_CSV == (int)IO_PFILE_CSV,
                "fluid.files formats");
 
-/* A failure of item k's key `key`, named where it was set ("FILE:LINE: key
- * 'fluid.files.K.KEY': ..." or "--set ..."). */
-#ifdef __GNUC__
-__attribute__((format(printf, 5, 6)))
-#endif
-static sph_status fail_item(const scene *s, int k, const char *key, sph_error *err,
-                            const char *fmt, ...)
-{
-    char what[SPH_ERRMSG_LEN], path[128];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(what, sizeof what, fmt, ap);
-    va_end(ap);
-    snprintf(path, sizeof path, "fluid.files.%d.%s", k, key);
-    const scene_priv *pv = s->priv;
-    const int j = find_item_key(&file_list, key);
-    prov pp = {SRC_DEFAULT, 0};
-    if (j >= 0 && pv->item[LIST_FILES][k][j].src != SRC_DEFAULT)
-        pp = pv->item[LIST_FILES][k][j];
-    else if (pv->item_line[LIST_FILES][k] > 0)
-        pp = (prov){SRC_FILE, pv->item_line[LIST_FILES][k]};
-    else
-        pp.src = SRC_SET;
-    if (pp.src == SRC_SET)
-        return err_set(err, SPH_ERR_INPUT, "--set %s: %s", path, what);
-    return err_set(err, SPH_ERR_INPUT, "%s:%d: key '%s': %s", s->file, pp.line, path, what);
-}
-
 void scene_files_free(scene *s)
 {
     if (!s->file_data)
@@ -213,22 +185,22 @@ static sph_status finalize_one(scene *s, int k, io_pfile *p, sph_error *err)
     const int dim = s->dim;
     char path[1024], full[PATH_MAX], where[1200], fault[256], given[sizeof fi->path];
     if (!fi->path[0])
-        return fail_item(s, k, "path", err, "a file region needs a path");
+        return scene_fail_item(s, &file_list, "fluid.files", k, "path", err, "a file region needs a path");
     file_path(s, fi->path, path, sizeof path);
     /* The key keeps the absolute path: the resolved scene (the dump, a snapshot's scene
      * text) then finds the file wherever it is read from. */
     if (!realpath(path, full))
-        return fail_item(s, k, "path", err, "cannot open particle file '%s' (%s)", fi->path,
+        return scene_fail_item(s, &file_list, "fluid.files", k, "path", err, "cannot open particle file '%s' (%s)", fi->path,
                          path);
     if (strlen(full) >= sizeof fi->path)
-        return fail_item(s, k, "path", err, "the file's absolute path '%s' is longer than %zu "
+        return scene_fail_item(s, &file_list, "fluid.files", k, "path", err, "the file's absolute path '%s' is longer than %zu "
                          "characters", full, sizeof fi->path - 1);
     memcpy(given, fi->path, sizeof given); /* messages name the file as the scene does */
     memcpy(fi->path, full, strlen(full) + 1);
     sph_error e2;
     memset(&e2, 0, sizeof e2);
     if (io_pfile_read(fi->path, given, (io_pfile_format)fi->format, dim, p, &e2) != SPH_OK)
-        return fail_item(s, k, "path", err, "%s", e2.msg);
+        return scene_fail_item(s, &file_list, "fluid.files", k, "path", err, "%s", e2.msg);
     /* The digest: derived, or the file must have the one given. */
     char hex[24];
     snprintf(hex, sizeof hex, "%016" PRIx64, p->digest);
@@ -236,7 +208,7 @@ static sph_status finalize_one(scene *s, int k, io_pfile *p, sph_error *err)
     const int jd = find_item_key(&file_list, "digest");
     if (pv->item[LIST_FILES][k][jd].src != SRC_DEFAULT && fi->digest[0]) {
         if (strcmp(fi->digest, hex) != 0)
-            return fail_item(s, k, "digest", err, "the file %s has digest %s, the scene gives %s "
+            return scene_fail_item(s, &file_list, "fluid.files", k, "digest", err, "the file %s has digest %s, the scene gives %s "
                              "(the file changed since the scene was written)", given, hex,
                              fi->digest);
     } else
@@ -267,7 +239,7 @@ static sph_status finalize_one(scene *s, int k, io_pfile *p, sph_error *err)
             io_pfile_where(p, given, i, where, sizeof where);
             char pt[128];
             fmt_vec(pt, sizeof pt, x, dim);
-            return fail_item(s, k, "path", err, "%s: point %zu %s %s", where, i, pt, fault);
+            return scene_fail_item(s, &file_list, "fluid.files", k, "path", err, "%s: point %zu %s %s", where, i, pt, fault);
         }
     }
     if (fi->spacing_tolerance > 0.0 && p->n >= 2) {
@@ -275,7 +247,7 @@ static sph_status finalize_one(scene *s, int k, io_pfile *p, sph_error *err)
         if (!median_nn(s, p, 2.0 * s->spacing, &med))
             return err_set(err, SPH_ERR_RUNTIME, "out of memory for %zu particles", p->n);
         if (fabs(med - s->spacing) > fi->spacing_tolerance * s->spacing)
-            return fail_item(s, k, "spacing_tolerance", err,
+            return scene_fail_item(s, &file_list, "fluid.files", k, "spacing_tolerance", err,
                              "the particles of %s lie %s%.6g m from their nearest neighbour "
                              "(the median), fluid.spacing is %.6g m: more than %.3g %% apart "
                              "(the particles' mass and h follow fluid.spacing; set it to the "

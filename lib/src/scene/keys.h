@@ -132,6 +132,14 @@ void keys_default_density_band(const scene *s, double *lo, double *hi);
 int find_section(const char *name);     /* index into sections, or -1 */
 int section_of(const char *path);       /* section of "section.key", or -1 */
 int find_item_key(const list_def *L, const char *name); /* index into L->keys, or -1 */
+/* A failure of item k's key `key` (NULL: the item itself) of list L at path lpath, named
+ * where it was set: "FILE:LINE: key 'LPATH.K.KEY': ..." (a default: the item's line) or
+ * "--set LPATH.K.KEY: ...". */
+#ifdef __GNUC__
+__attribute__((format(printf, 7, 8)))
+#endif
+sph_status scene_fail_item(const scene *s, const list_def *L, const char *lpath, int k,
+                           const char *key, sph_error *err, const char *fmt, ...);
 const char *leaf_name(const char *path); /* the part after the last '.' */
 
 void *item_ptr(scene *s, const list_def *L, int k);

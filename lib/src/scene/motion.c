@@ -158,27 +158,6 @@ int motion_of(const scene *sc, int obstacle, int solid)
 
 /* ---- checks and tables -------------------------------------------------------------- */
 
-#ifdef __GNUC__
-__attribute__((format(printf, 5, 6)))
-#endif
-static sph_status fail_motion(const scene *s, int k, const char *key, sph_error *err,
-                              const char *fmt, ...)
-{
-    char what[SPH_ERRMSG_LEN];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(what, sizeof what, fmt, ap);
-    va_end(ap);
-    const scene_priv *pv = s->priv;
-    const int j = find_item_key(&motion_list, key);
-    const prov *pp = pv && j >= 0 ? &pv->item[LIST_MOTIONS][k][j] : NULL;
-    int line = pp && pp->src == SRC_FILE ? pp->line : (pv ? pv->item_line[LIST_MOTIONS][k] : 0);
-    if (pp && pp->src == SRC_SET)
-        return err_set(err, SPH_ERR_INPUT, "--set boundary.motions.%d.%s: %s", k, key, what);
-    return err_set(err, SPH_ERR_INPUT, "%s:%d: key 'boundary.motions.%d.%s': %s", s->file,
-                   line > 0 ? line : 1, k, key, what);
-}
-
 static void table_free(scene_motion_table *tb)
 {
     if (!tb)
@@ -341,32 +320,32 @@ sph_status scene_motions_finalize(scene *s, sph_error *err)
     for (int k = 0; k < s->nmotions; k++) {
         scene_motion *m = &s->motions[k];
         if (s->nperiodic > 0)
-            return fail_motion(s, k, "kind", err,
+            return scene_fail_item(s, &motion_list, "boundary.motions", k, "kind", err,
                                "moving bodies are not supported with domain.periodic");
         if ((m->obstacle >= 0) == (m->solid >= 0))
-            return fail_motion(s, k, m->solid >= 0 ? "solid" : "obstacle", err,
+            return scene_fail_item(s, &motion_list, "boundary.motions", k, m->solid >= 0 ? "solid" : "obstacle", err,
                                "give exactly one of obstacle and solid (obstacle %d, solid %d)",
                                m->obstacle, m->solid);
         if (m->obstacle >= s->nobstacles)
-            return fail_motion(s, k, "obstacle", err,
+            return scene_fail_item(s, &motion_list, "boundary.motions", k, "obstacle", err,
                                "obstacle %d does not exist (boundary.obstacles has %d)",
                                m->obstacle, s->nobstacles);
         if (m->solid >= s->nsolids)
-            return fail_motion(s, k, "solid", err, "solid %d does not exist (boundary.solids has %d)",
+            return scene_fail_item(s, &motion_list, "boundary.motions", k, "solid", err, "solid %d does not exist (boundary.solids has %d)",
                                m->solid, s->nsolids);
         for (int q = 0; q < k; q++)
             if ((m->obstacle >= 0 && s->motions[q].obstacle == m->obstacle) ||
                 (m->solid >= 0 && s->motions[q].solid == m->solid))
-                return fail_motion(s, k, m->solid >= 0 ? "solid" : "obstacle", err,
+                return scene_fail_item(s, &motion_list, "boundary.motions", k, m->solid >= 0 ? "solid" : "obstacle", err,
                                    "the body already moves by boundary.motions.%d", q);
         if (m->kind == MOTION_SINE && !(m->frequency > 0.0))
-            return fail_motion(s, k, "frequency", err, "a sine motion needs a frequency above 0");
+            return scene_fail_item(s, &motion_list, "boundary.motions", k, "frequency", err, "a sine motion needs a frequency above 0");
         if (m->kind == MOTION_RAMP && !(m->ramp_time > 0.0))
-            return fail_motion(s, k, "ramp_time", err, "a ramp motion needs a ramp_time above 0");
+            return scene_fail_item(s, &motion_list, "boundary.motions", k, "ramp_time", err, "a ramp motion needs a ramp_time above 0");
         if (m->kind == MOTION_TABLE && !m->file[0])
-            return fail_motion(s, k, "file", err, "a table motion needs a file");
+            return scene_fail_item(s, &motion_list, "boundary.motions", k, "file", err, "a table motion needs a file");
         if (m->kind != MOTION_TABLE && m->file[0])
-            return fail_motion(s, k, "file", err, "only a table motion reads a file (kind is %s)",
+            return scene_fail_item(s, &motion_list, "boundary.motions", k, "file", err, "only a table motion reads a file (kind is %s)",
                                m->kind == MOTION_SINE ? "sine" : "ramp");
         if (s->dim == 2) {
             m->axis[0] = m->axis[1] = 0.0;
@@ -376,7 +355,7 @@ sph_status scene_motions_finalize(scene *s, sph_error *err)
             const double nn = sqrt(m->axis[0] * m->axis[0] + m->axis[1] * m->axis[1] +
                                    m->axis[2] * m->axis[2]);
             if (!(nn > 0.0))
-                return fail_motion(s, k, "axis", err, "the rotation axis has zero length");
+                return scene_fail_item(s, &motion_list, "boundary.motions", k, "axis", err, "the rotation axis has zero length");
             for (int q = 0; q < 3; q++)
                 m->axis[q] /= nn;
         }
@@ -391,10 +370,10 @@ sph_status scene_motions_finalize(scene *s, sph_error *err)
              * (a snapshot's) then finds the table wherever it is read from. */
             char full[PATH_MAX];
             if (!realpath(path, full))
-                return fail_motion(s, k, "file", err, "cannot open '%s': %s", path,
+                return scene_fail_item(s, &motion_list, "boundary.motions", k, "file", err, "cannot open '%s': %s", path,
                                    strerror(errno));
             if (strlen(full) >= sizeof m->file)
-                return fail_motion(s, k, "file", err,
+                return scene_fail_item(s, &motion_list, "boundary.motions", k, "file", err,
                                    "the table's absolute path '%s' is longer than %zu characters",
                                    full, sizeof m->file - 1);
             memcpy(m->file, full, strlen(full) + 1);
@@ -403,7 +382,7 @@ sph_status scene_motions_finalize(scene *s, sph_error *err)
                     return st;
                 char what[SPH_ERRMSG_LEN]; /* the CSV's FILE:LINE, after the scene's */
                 snprintf(what, sizeof what, "%s", err->msg);
-                return fail_motion(s, k, "file", err, "%s", what);
+                return scene_fail_item(s, &motion_list, "boundary.motions", k, "file", err, "%s", what);
             }
         }
     }

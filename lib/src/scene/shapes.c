@@ -30,35 +30,6 @@ _Static_assert((int)SHAPE_BOX == (int)GEOM_BOX && (int)SHAPE_STL == (int)GEOM_ME
 _Static_assert(SCENE_MAX_FIELDS <= GEOM_MAX_OF, "a combination's names fit geom_shape.of");
 _Static_assert(SCENE_MAX_ITEMS <= 256, "geom_set_find_cycle's marks");
 
-#ifdef __GNUC__
-__attribute__((format(printf, 7, 8)))
-#endif
-static sph_status fail_item(const scene *s, const list_def *L, const char *lpath, int k,
-                            const char *key, sph_error *err, const char *fmt, ...)
-{
-    char what[SPH_ERRMSG_LEN], path[160];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(what, sizeof what, fmt, ap);
-    va_end(ap);
-    const scene_priv *pv = s->priv;
-    const int j = key ? find_item_key(L, key) : -1;
-    if (key)
-        snprintf(path, sizeof path, "%s.%d.%s", lpath, k, key);
-    else
-        snprintf(path, sizeof path, "%s.%d", lpath, k);
-    prov pp = {SRC_DEFAULT, 0};
-    if (j >= 0 && pv->item[L->id][k][j].src != SRC_DEFAULT)
-        pp = pv->item[L->id][k][j];
-    else if (pv->item_line[L->id][k] > 0)
-        pp = (prov){SRC_FILE, pv->item_line[L->id][k]};
-    else
-        pp.src = SRC_SET;
-    if (pp.src == SRC_SET)
-        return err_set(err, SPH_ERR_INPUT, "--set %s: %s", path, what);
-    return err_set(err, SPH_ERR_INPUT, "%s:%d: key '%s': %s", s->file, pp.line, path, what);
-}
-
 /* Whether a shape's key holds other than its default (a dump lists every key, so what
  * was given is told by the value). */
 static int nondefault(const scene_shape *sh, const char *key)
@@ -132,7 +103,7 @@ static sph_status check_keys_of_type(const scene *s, int k, sph_error *err)
         for (int q = 0; q < 5 && type_keys[sh->type][q]; q++)
             reads |= strcmp(type_keys[sh->type][q], key) == 0;
         if (!reads)
-            return fail_item(s, &shape_list, "geometry.shapes", k, key, err,
+            return scene_fail_item(s, &shape_list, "geometry.shapes", k, key, err,
                              "a %s shape has no key '%s' (it reads: %s%s%s%s%s%s%s)",
                              shape_type_names[sh->type], key, type_keys[sh->type][0],
                              type_keys[sh->type][1] ? ", " : "",
@@ -166,7 +137,7 @@ static sph_status build_shape(scene *s, int k, geom_set *g, sph_error *err)
     sph_status st;
     for (int q = 0; q < k; q++)
         if (strcmp(s->shapes[q].name, sh->name) == 0)
-            return fail_item(s, &shape_list, L, k, "name", err,
+            return scene_fail_item(s, &shape_list, L, k, "name", err,
                              "the name '%s' is already that of geometry.shapes.%d", sh->name, q);
     if ((st = check_keys_of_type(s, k, err)))
         return st;
@@ -177,7 +148,7 @@ static sph_status build_shape(scene *s, int k, geom_set *g, sph_error *err)
             if (!(sh->lo[a] < sh->hi[a])) {
                 fmt_num(x, sizeof x, sh->hi[a]);
                 fmt_num(y, sizeof y, sh->lo[a]);
-                return fail_item(s, &shape_list, L, k, "hi", err,
+                return scene_fail_item(s, &shape_list, L, k, "hi", err,
                                  "component %c: hi %s is not above lo %s (an empty shape)",
                                  'x' + a, x, y);
             }
@@ -186,20 +157,20 @@ static sph_status build_shape(scene *s, int k, geom_set *g, sph_error *err)
         break;
     case SHAPE_SPHERE:
         if (!(sh->radius > 0.0))
-            return fail_item(s, &shape_list, L, k, "radius", err,
+            return scene_fail_item(s, &shape_list, L, k, "radius", err,
                              "a sphere needs a radius above 0 (an empty shape)");
         memcpy(gs->a, sh->centre, sizeof gs->a);
         gs->r = sh->radius;
         break;
     case SHAPE_CYLINDER:
         if (dim == 2)
-            return fail_item(s, &shape_list, L, k, "type", err,
+            return scene_fail_item(s, &shape_list, L, k, "type", err,
                              "a cylinder is a 3D shape; in 2D a disc is a sphere");
         if (!(sh->radius > 0.0) || !(sh->length > 0.0))
-            return fail_item(s, &shape_list, L, k, sh->radius > 0.0 ? "length" : "radius", err,
+            return scene_fail_item(s, &shape_list, L, k, sh->radius > 0.0 ? "length" : "radius", err,
                              "a cylinder needs a radius and a length above 0 (an empty shape)");
         if (!normalise(sh->axis, 3))
-            return fail_item(s, &shape_list, L, k, "axis", err, "the axis has zero length");
+            return scene_fail_item(s, &shape_list, L, k, "axis", err, "the axis has zero length");
         memcpy(gs->a, sh->centre, sizeof gs->a);
         memcpy(gs->b, sh->axis, sizeof gs->b);
         gs->r = sh->radius;
@@ -207,25 +178,25 @@ static sph_status build_shape(scene *s, int k, geom_set *g, sph_error *err)
         break;
     case SHAPE_HALFSPACE:
         if (!normalise(sh->normal, dim))
-            return fail_item(s, &shape_list, L, k, "normal", err, "the normal has zero length");
+            return scene_fail_item(s, &shape_list, L, k, "normal", err, "the normal has zero length");
         memcpy(gs->a, sh->point, sizeof gs->a);
         memcpy(gs->b, sh->normal, sizeof gs->b);
         break;
     case SHAPE_STL: {
         if (dim == 2)
-            return fail_item(s, &shape_list, L, k, "type", err,
+            return scene_fail_item(s, &shape_list, L, k, "type", err,
                              "an STL mesh is a 3D shape (give a 3D scene)");
         if (!sh->file[0])
-            return fail_item(s, &shape_list, L, k, "file", err, "an stl shape needs a file");
+            return scene_fail_item(s, &shape_list, L, k, "file", err, "an stl shape needs a file");
         char path[1024], full[PATH_MAX], msg[SPH_ERRMSG_LEN / 2];
         stl_path(s, sh->file, path, sizeof path);
         /* The key keeps the absolute path: the resolved scene (the dump, a snapshot's scene)
          * then finds the file wherever it is read from, and finalizing again finds it too. */
         if (!realpath(path, full))
-            return fail_item(s, &shape_list, L, k, "file", err, "cannot open STL file '%s'",
+            return scene_fail_item(s, &shape_list, L, k, "file", err, "cannot open STL file '%s'",
                              path);
         if (strlen(full) >= sizeof sh->file)
-            return fail_item(s, &shape_list, L, k, "file", err,
+            return scene_fail_item(s, &shape_list, L, k, "file", err,
                              "the STL file's absolute path '%s' is longer than %zu characters",
                              full, sizeof sh->file - 1);
         memcpy(path, full, strlen(full) + 1);
@@ -233,7 +204,7 @@ static sph_status build_shape(scene *s, int k, geom_set *g, sph_error *err)
         g->meshes[k] = geom_mesh_read_stl(path, sh->scale, sh->offset, SCENE_MAX_STL_TRIANGLES,
                                           SCENE_MAX_STL_BYTES, msg, sizeof msg);
         if (!g->meshes[k])
-            return fail_item(s, &shape_list, L, k, "file", err, "%s", msg);
+            return scene_fail_item(s, &shape_list, L, k, "file", err, "%s", msg);
         gs->mesh = g->meshes[k];
         break;
     }
@@ -241,13 +212,13 @@ static sph_status build_shape(scene *s, int k, geom_set *g, sph_error *err)
     case SHAPE_DIFFERENCE:
     case SHAPE_INTERSECTION:
         if (sh->nof == 0)
-            return fail_item(s, &shape_list, L, k, "of", err,
+            return scene_fail_item(s, &shape_list, L, k, "of", err,
                              "a %s needs the names of the shapes it combines (an empty shape)",
                              shape_type_names[sh->type]);
         for (int i = 0; i < sh->nof; i++) {
             int c = find_shape(s, sh->of[i]);
             if (c < 0)
-                return fail_item(s, &shape_list, L, k, "of", err,
+                return scene_fail_item(s, &shape_list, L, k, "of", err,
                                  "no shape is named '%s' in geometry.shapes", sh->of[i]);
             gs->of[i] = c;
         }
@@ -263,7 +234,7 @@ static sph_status resolve_name(const scene *s, const list_def *L, const char *lp
 {
     *index = find_shape(s, name);
     if (*index < 0)
-        return fail_item(s, L, lpath, k, "shape", err, "no shape is named '%s' in "
+        return scene_fail_item(s, L, lpath, k, "shape", err, "no shape is named '%s' in "
                          "geometry.shapes", name);
     return SPH_OK;
 }
@@ -291,7 +262,7 @@ sph_status scene_shapes_finalize(scene *s, sph_error *err)
         scene_block *bl = &s->blocks[b];
         bl->shape_index = -1;
         if (s->dim == 3 && bl->angular_speed != 0.0 && !normalise(bl->rotation_axis, 3))
-            return fail_item(s, &block_list, "fluid.blocks", b, "rotation_axis", err,
+            return scene_fail_item(s, &block_list, "fluid.blocks", b, "rotation_axis", err,
                              "the rotation axis has zero length");
     }
     for (int k = 0; k < s->nsolids; k++)
@@ -299,11 +270,11 @@ sph_status scene_shapes_finalize(scene *s, sph_error *err)
     if (s->nshapes == 0) {
         for (int b = 0; b < s->nblocks; b++)
             if (s->blocks[b].shape[0])
-                return fail_item(s, &block_list, "fluid.blocks", b, "shape", err,
+                return scene_fail_item(s, &block_list, "fluid.blocks", b, "shape", err,
                                  "no shape is named '%s' (geometry.shapes is empty)",
                                  s->blocks[b].shape);
         if (s->nsolids > 0)
-            return fail_item(s, &solid_list, "boundary.solids", 0, "shape", err,
+            return scene_fail_item(s, &solid_list, "boundary.solids", 0, "shape", err,
                              "no shape is named '%s' (geometry.shapes is empty)",
                              s->solids[0].shape);
         return SPH_OK;
@@ -317,18 +288,18 @@ sph_status scene_shapes_finalize(scene *s, sph_error *err)
             return st;
     int cyc = geom_set_find_cycle(g);
     if (cyc >= 0)
-        return fail_item(s, &shape_list, "geometry.shapes", cyc, "of", err,
+        return scene_fail_item(s, &shape_list, "geometry.shapes", cyc, "of", err,
                          "shape '%s' contains itself through its 'of' names (a cycle)",
                          s->shapes[cyc].name);
     for (int k = 0; k < s->nshapes; k++) {
         double lo[3], hi[3], cost = geom_set_cost(g, k);
         if (cost > SCENE_MAX_SHAPE_VISITS)
-            return fail_item(s, &shape_list, "geometry.shapes", k, "of", err,
+            return scene_fail_item(s, &shape_list, "geometry.shapes", k, "of", err,
                              "one evaluation of shape '%s' visits %.0f shapes (shared "
                              "children count each time); the limit is %d",
                              s->shapes[k].name, cost, SCENE_MAX_SHAPE_VISITS);
         if (geom_bounds(g, k, lo, hi) < 0)
-            return fail_item(s, &shape_list, "geometry.shapes", k, "of", err,
+            return scene_fail_item(s, &shape_list, "geometry.shapes", k, "of", err,
                              "shape '%s' is empty (the bounds of what it combines do not "
                              "meet)", s->shapes[k].name);
     }
@@ -343,7 +314,7 @@ sph_status scene_shapes_finalize(scene *s, sph_error *err)
             return st;
         double n = solid_scan_points(s, s->solids[k].shape_index);
         if (n > SCENE_MAX_SOLID_POINTS)
-            return fail_item(s, &solid_list, "boundary.solids", k, "shape", err,
+            return scene_fail_item(s, &solid_list, "boundary.solids", k, "shape", err,
                              "the solid's bounds hold %.3g lattice points of fluid.spacing "
                              "in the domain; the limit is %.3g",
                              n, (double)SCENE_MAX_SOLID_POINTS);
