@@ -396,6 +396,8 @@ static int cmd_run(int argc, char **argv)
     is_root = sph_sim_is_root(sim);
     if (is_root)
         warn_affinity();
+    if (is_root && sph_sim_warnings(sim)[0])
+        fprintf(stderr, "sph: warning: %s\n", sph_sim_warnings(sim));
     if (!is_root)
         c.quiet = 1;
     int tty = isatty(2);

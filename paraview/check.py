@@ -16,7 +16,9 @@ failure (naming it), 2 on bad arguments.
 A series with solids (each time step a spatial collection of the particles and the solids'
 grid, io/solids.h) is also checked at its last time: the solids' grid is in both readers'
 output with the series' cell count, triangles or segments, finite points, and with
---solid-bounds the bounds of each solid id's cells against the given numbers.
+--solid-bounds the bounds of each solid id's cells against the given numbers. With moving
+solids (each time step its own solids file), --solid-moved ID:dx,dy[,dz] checks that solid
+ID's bounds at the last time are those at the first moved by (dx, dy, dz).
 
 The helpers below (series parsing, opening, fetching a time) are shared by render.py and
 surface.py, which import this file.
@@ -351,7 +353,29 @@ def check_solids(label, reader, time, declared, expect, problems):
     return "%-12s t=%-12.6g solids: %d cells, ids %s" % (label, time, nc, sorted(got))
 
 
-def check_series(xdmf, steps, arrays, points, solids=None):
+def check_moved(label, reader, t0, t1, moved, problems):
+    """Moving solids: each solid id's bounds at t1 are its bounds at t0 shifted by the given
+    displacement ({id: [dx, dy(, dz)]}, to 1e-9 of the bounds' size). Returns a summary."""
+    _, a = fetch_all(reader, t0)
+    _, b = fetch_all(reader, t1)
+    where = "%s t=%g..%g solids" % (label, t0, t1)
+    if a is None or b is None:
+        problems.append("%s: no solids grid in the reader's output" % where)
+        return None
+    ga, gb = solid_bounds(a), solid_bounds(b)
+    for k, dx in sorted(moved.items()):
+        if k not in ga or k not in gb:
+            problems.append("%s: no cells of solid %d" % (where, k))
+            continue
+        size = max(abs(v) for v in ga[k]) or 1.0
+        want = [ga[k][i] + dx[i // 2] for i in range(2 * len(dx))]
+        if any(abs(x - y) > 1e-9 * size for x, y in zip(gb[k], want)):
+            problems.append("%s: solid %d bounds %s at the end, %s expected (moved by %s)"
+                            % (where, k, gb[k][:len(want)], want, dx))
+    return "%-12s t=%g..%g solids moved: %s" % (label, t0, t1, sorted(moved))
+
+
+def check_series(xdmf, steps, arrays, points, solids=None, moved=None):
     problems = []
     summary = []
     if not os.path.isfile(xdmf):
@@ -401,6 +425,10 @@ def check_series(xdmf, steps, arrays, points, solids=None):
             line = check_solids(label, r, ts[-1], sol[1], solids, problems)
             if line:
                 summary.append(line)
+        if moved:
+            line = check_moved(label, r, ts[0], ts[-1], moved, problems)
+            if line:
+                summary.append(line)
         summary.append("%-12s %d time steps from %g to %g" % (label, len(ts), ts[0], ts[-1]))
         from paraview import simple
         simple.Delete(r)
@@ -416,7 +444,17 @@ def main(argv):
     ap.add_argument("--solid-bounds", action="append", default=None, metavar="ID:B",
                     help="expected bounds of solid ID's surface, ID:xmin,xmax,ymin,ymax"
                     "[,zmin,zmax] (repeat per solid; requires a solids grid)")
+    ap.add_argument("--solid-moved", action="append", default=None, metavar="ID:D",
+                    help="moving solids: solid ID's bounds at the last time step are those "
+                    "at the first moved by D = dx,dy[,dz] (repeat per solid)")
     args = ap.parse_args(argv)
+    moved = {}
+    for item in args.solid_moved or []:
+        try:
+            k, b = item.split(":", 1)
+            moved[int(k)] = [float(v) for v in b.split(",")]
+        except ValueError:
+            ap.error("--solid-moved: expected ID:dx,dy[,dz], got '%s'" % item)
     arrays = [a for a in args.arrays.split(",") if a]
     solids = None
     if args.solid_bounds is not None:
@@ -428,7 +466,8 @@ def main(argv):
             except ValueError:
                 ap.error("--solid-bounds: expected ID:xmin,xmax,..., got '%s'" % item)
     try:
-        problems, summary = check_series(args.xdmf, args.steps, arrays, args.points, solids)
+        problems, summary = check_series(args.xdmf, args.steps, arrays, args.points, solids,
+                                        moved)
     except Exception as e:
         problems, summary = ["%s: %s: %s" % (args.xdmf, type(e).__name__, e)], []
     for line in summary:

@@ -19,6 +19,9 @@
 #       paraview/check.py with the solids' bounds tests/solids_expect.py reads from the
 #       scene (box, obstacle corners, disc centre +- radius, the STL's own vertices), and
 #       render.py with the solids and with --no-solids (neither PNG blank)
+#   run_paraview_check.sh solids_moving  SPH PVPYTHON XVFB PYTHON3 SRC OUT
+#       wave_flume_2d for 40 steps: paraview/check.py --solid-moved, the piston's bounds at
+#       the last time step moved from the first by the sine motion at that time
 set -u
 mode=$1 sph=$2 pvpython=$3 xvfb=$4 python3=$5 src=$6 out=$7
 series="$out/dam_break_3d.xdmf"
@@ -188,6 +191,23 @@ solids_2d | solids_stl | solids_box)
         --out "$w/render_no_solids.png" || fail "paraview/render.py --no-solids failed"
     png_check "$w/render_no_solids.png"
     cmp -s "$w/render.png" "$w/render_no_solids.png" && fail "--no-solids changed nothing"
+    ;;
+solids_moving)
+    # wave_flume_2d's piston (obstacle 0, solid 1) moves by 0.02 sin(2 pi t) m along x: its
+    # bounds at the last time step are those at t = 0 moved by that, from the scene's numbers
+    # and the last snapshot's time (each time step shows its own solids file).
+    scene=wave_flume_2d w="$out/../paraview_$mode"
+    rm -rf "$w" && mkdir -p "$w" || fail "cannot create $w"
+    "$sph" run "$src/drivers/scenes/$scene.yaml" --steps 40 --snapshot-every 20 --quiet \
+        --out "$w" || fail "sph run exited with $?"
+    [ -f "$w/${scene}_000040_solids.h5" ] || fail "$w/${scene}_000040_solids.h5 missing"
+    dx=$("$python3" -c 'import sys, math, h5py
+t = float(h5py.File(sys.argv[1], "r").attrs["time"])
+print("%.17g" % (0.02 * math.sin(2 * math.pi * 1.0 * t)))' "$w/${scene}_000040.h5") ||
+        fail "cannot read the time of $w/${scene}_000040.h5"
+    pv "$src/paraview/check.py" "$w/$scene.xdmf" --steps 3 --arrays velocity,density \
+        --solid-moved "1:$dx,0" --solid-moved "0:0,0" ||
+        fail "paraview/check.py failed on the moving solids of $scene"
     ;;
 *)
     fail "unknown mode '$mode'"

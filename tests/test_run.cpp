@@ -196,7 +196,8 @@ void expect_failure(const std::string &args, const std::string &check, const std
     bool snapshot = false;
     for (const std::string &f : list_dir(d))
         if (f.rfind(stem + "_", 0) == 0 && f.size() > 3 && f.substr(f.size() - 3) == ".h5" &&
-            f != stem + "_000000.h5" && f != stem + "_solids.h5") // the solids: no snapshot
+            f != stem + "_000000.h5" &&
+            f.find("_solids.h5") == std::string::npos) // the solids (shared or per step): no snapshot
             snapshot = true;
     EXPECT_TRUE(snapshot) << "no last snapshot written for " << check;
 }

@@ -67,6 +67,7 @@ void sph_sim_destroy(sph_sim *sim)
     io_energy_close(&sim->out.log);
     probes_free(sim);
     io_series_free(&sim->out.series);
+    checkpoint_free(sim); /* moving solids */
     cells_free(&sim->grid);
     fields_free(&sim->reg);
     decomp_free(&sim->dc);
@@ -495,6 +496,7 @@ int sph_sim_stop_signal(const sph_sim *sim) { return sim->ctl.stop_signal; }
 double sph_sim_wall_limit(const sph_sim *sim) { return sim->sc.max_wall_time; }
 double sph_sim_wall_elapsed(const sph_sim *sim) { return now_seconds() - sim->ctl.created; }
 const char *sph_sim_last_snapshot(const sph_sim *sim) { return sim->out.last_file; }
+const char *sph_sim_warnings(const sph_sim *sim) { return checkpoint_warnings(sim); }
 
 int sph_max_threads(void)
 {

@@ -136,6 +136,8 @@ typedef struct sim_outputs {
     double write_seconds; /* wall-clock seconds of the last snapshot write (0: none yet) */
     double written_at;    /* now_seconds() when it ended (0: none yet) */
     char last_file[1300]; /* rank 0: the last snapshot, joined to out_dir */
+    /* moving solids, rank 0: the built solids' mesh, posed per snapshot (io/checkpoint.c) */
+    struct tess_mesh *solids_mesh;
 } sim_outputs;
 
 /* The step loop's stop and checkpoint decisions (sim.c). Wall-clock figures are rank 0's:

@@ -81,6 +81,11 @@ equivalence_motion)
     equivalence motion "$scenes/wave_flume_2d.yaml" 700 --set decomposition.axis=x \
         --set decomposition.balance_interval=7 --set boundary.motions.0.kind=ramp \
         --set "boundary.motions.0.velocity=[2, 0]" --set boundary.motions.0.ramp_time=0.1
+    # the piston's surface at step 700 (rank 0 writes it): the same bytes for any rank count
+    for p in "${ranks[@]}"; do
+        cmp -s ref/wave_flume_2d_000700_solids.h5 "p$p/wave_flume_2d_000700_solids.h5" ||
+            fail "the moving solids' file of $p ranks differs from one rank's"
+    done
     ;;
 equivalence_shapes_2d)
     # Shapes: a disc solid's wall particles (Adami) on the slab boundaries.
@@ -287,7 +292,7 @@ Y
     for s in 000001 000002 000003 000010 000020; do same_h5 ref/fast_$s.h5 p4/fast_$s.h5; done
     /usr/bin/python3 - p4 <<'PY' || fail "ids"
 import sys, glob, h5py, numpy as np
-for p in sorted(glob.glob(sys.argv[1] + "/fast_[0-9]*.h5")):
+for p in sorted(glob.glob(sys.argv[1] + "/fast_[0-9][0-9][0-9][0-9][0-9][0-9].h5")):
     ids = np.sort(h5py.File(p, "r")["particles/id"][:])
     if not np.array_equal(ids, np.arange(len(ids))) or len(ids) != 25:
         print(p, "ids lost or duplicated", file=sys.stderr); sys.exit(1)

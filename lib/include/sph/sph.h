@@ -112,6 +112,9 @@ double sph_sim_wall_limit(const sph_sim *sim);
 double sph_sim_wall_elapsed(const sph_sim *sim);
 /* The last snapshot written, joined to the output directory (rank 0; "" before any). */
 const char *sph_sim_last_snapshot(const sph_sim *sim);
+/* What sph_sim_init noted for the user, one line each ("" = nothing; rank 0): a restart's
+ * per-step solids files that were missing or unreadable (the series shows the built ones). */
+const char *sph_sim_warnings(const sph_sim *sim);
 
 /* `--restart latest`: the newest snapshot in dir (by step) that passes the restart check,
  * into path. The scene's name when one is loaded, else any (dir must then hold one scene's

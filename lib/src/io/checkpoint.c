@@ -17,6 +17,7 @@
 #include "io/solids.h"
 #include "integrators/integrator.h"
 #include "measure/probes.h"
+#include "scene/motion.h"
 #include "scene/scene.h"
 #include "step/rates.h"
 
@@ -92,13 +93,60 @@ static void fill_meta(sph_sim *sim, io_meta *m, int is_checkpoint)
 
 static sph_status snapshot_now(sph_sim *sim, int is_checkpoint);
 
+/* moving solids: the pose at time t of every solid id of the solids' mesh (io/solids.h: 0
+ * the container, 1 + o obstacle o, 1 + nobstacles + s solid s): motion_pose's R p + x0 is
+ * tess_pose's centre + R (p - centre) + shift with centre 0 and shift x0; a body without a
+ * motion keeps the identity. */
+static void solids_poses(const scene *sc, double t, tess_pose *pose, int npose)
+{
+    for (int k = 0; k < npose; k++) {
+        tess_pose *q = &pose[k];
+        memset(q, 0, sizeof *q);
+        q->rot[0] = q->rot[4] = q->rot[8] = 1.0;
+        const int mo = k == 0 ? -1
+                       : k <= sc->nobstacles ? motion_of(sc, k - 1, -1)
+                                             : motion_of(sc, -1, k - 1 - sc->nobstacles);
+        if (mo < 0)
+            continue;
+        double x0[3], R[3][3];
+        motion_pose(&sc->motions[mo], t, x0, R);
+        for (int r = 0; r < 3; r++) {
+            q->shift[r] = x0[r];
+            for (int c = 0; c < 3; c++)
+                q->rot[3 * r + c] = R[r][c];
+        }
+    }
+}
+
+/* moving solids, rank 0: the solids' surfaces at the snapshot's time into its own file
+ * (io_series_solids_name(file)), written atomically before the xdmf names it. */
+static sph_status write_step_solids(sph_sim *sim, const char *file, char *solids, size_t cap)
+{
+    if (!io_series_solids_name(file, solids, cap))
+        return err_set(&sim->err, SPH_ERR_INPUT, "snapshot name too long for its solids file: %s",
+                       file);
+    const int npose = 1 + sim->sc.nobstacles + sim->sc.nsolids;
+    tess_pose *pose = malloc((size_t)npose * sizeof *pose);
+    if (!pose)
+        return err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory writing %s", solids);
+    solids_poses(&sim->sc, sim->clock.time, pose, npose);
+    sph_status st = io_solids_write(sim->out.out_dir, solids, sim->out.solids_mesh, pose, npose,
+                                    &sim->err);
+    free(pose);
+    return st;
+}
+
 /* Rank 0: the snapshot just written enters the series (and the xdmf); a checkpoint is
  * marked so, and the checkpoints beyond the newest output.keep_checkpoints leave it. */
 static sph_status series_record(sph_sim *sim, const char *file, size_t n, int is_checkpoint)
 {
     io_series *s = &sim->out.series;
-    sph_status st = io_series_add(s, sim->out.out_dir, sim->sc.name, sim->clock.time,
-                                  sim->clock.step, n, file, &sim->err);
+    char solids[sizeof s->e[0].solids] = "";
+    sph_status st = sim->out.solids_mesh ? write_step_solids(sim, file, solids, sizeof solids)
+                                         : SPH_OK;
+    if (st == SPH_OK)
+        st = io_series_add_solids(s, sim->out.out_dir, sim->sc.name, sim->clock.time,
+                                  sim->clock.step, n, file, solids, &sim->err);
     if (st != SPH_OK)
         return st;
     s->e[s->count - 1].checkpoint = is_checkpoint;
@@ -239,13 +287,26 @@ sph_status checkpoint_log_line(sph_sim *sim)
     return io_energy_write(&sim->out.log, &row, &sim->err);
 }
 
+void checkpoint_free(sph_sim *sim)
+{
+    if (sim->out.solids_mesh)
+        tess_free(sim->out.solids_mesh);
+    free(sim->out.solids_mesh);
+    sim->out.solids_mesh = NULL;
+}
+
+const char *checkpoint_warnings(const sph_sim *sim) { return sim->out.series.solids_note; }
+
 /* Rank 0: the solids' surfaces, once per series (a restart writes the same file again), and
- * the series' reference to them; a scene without any solid writes none. Solids that move
- * would be written per output time: io_solids_write with that time's poses. */
+ * the series' reference to them; a scene without any solid writes none. With moving bodies
+ * (boundary.motions) the built mesh is kept too: each snapshot writes it posed at its time
+ * (series_record), and the shared file stays the fallback of a restart's rebuilt series. */
 static sph_status write_solids(sph_sim *sim)
 {
     io_series *s = &sim->out.series;
     tess_mesh m;
+    checkpoint_free(sim);
+    s->solids_moving = 0;
     sph_status st = io_solids_build(&sim->sc, (const int(*)[2])sim->model.face_open, &m,
                                     &sim->err);
     if (st != SPH_OK)
@@ -261,6 +322,16 @@ static sph_status write_solids(sph_sim *sim)
         if (st == SPH_OK) {
             memcpy(s->solids_file, file, sizeof file);
             s->solids_cells = m.ncells;
+        }
+        if (st == SPH_OK && sim->sc.nmotions > 0) { /* moving solids: keep the mesh */
+            sim->out.solids_mesh = malloc(sizeof m);
+            if (!sim->out.solids_mesh)
+                st = err_set(&sim->err, SPH_ERR_RUNTIME, "out of memory (solids)");
+            else {
+                *sim->out.solids_mesh = m;
+                s->solids_moving = 1;
+                return st;
+            }
         }
     }
     tess_free(&m);

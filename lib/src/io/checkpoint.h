@@ -38,6 +38,11 @@ sph_status checkpoint_open_outputs(sph_sim *sim, int append);
 void checkpoint_series_fields(sph_sim *sim);
 /* Density and pressure at the current positions, then the snapshot and its series entry. */
 sph_status checkpoint_write(sph_sim *sim);
+/* moving solids: frees the kept solids' mesh (sph_sim_destroy). */
+void checkpoint_free(sph_sim *sim);
+/* What the outputs' start noted for the user ("" = nothing): a restart's per-step solids
+ * files that were missing or unreadable. */
+const char *checkpoint_warnings(const sph_sim *sim);
 /* The same; is_checkpoint = 1 marks it a checkpoint (root attribute checkpoint = 1), and
  * only the newest output.keep_checkpoints checkpoints stay (files and series entries).
  * Either way sim->out records the file and the seconds the write took. */

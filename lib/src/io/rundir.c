@@ -56,6 +56,19 @@ static int is_series_suffix(const char *rest, int *marks_run)
     return strcmp(rest, "_used.yaml") == 0 || strcmp(rest, "_solids.h5") == 0;
 }
 
+/* moving solids: 1 when `rest` (after "<name>") is "_<6 to 18 digits>_solids.h5", a
+ * snapshot's per-step solids file (io_series_solids_name). */
+static int is_step_solids(const char *rest)
+{
+    const char *q = rest + (rest[0] == '_');
+    if (q == rest)
+        return 0;
+    const char *p = q;
+    while (*q >= '0' && *q <= '9')
+        q++;
+    return q - p >= 6 && q - p <= 18 && strcmp(q, "_solids.h5") == 0;
+}
+
 /* Every file of the series of `name` in dir; *used when one of them marks a run. 0 when the
  * directory cannot be listed (missing: *missing = 1) or memory runs out. */
 static int series_files(const char *dir, const char *name, name_list *out, int *used,
@@ -82,7 +95,7 @@ static int series_files(const char *dir, const char *name, name_list *out, int *
             continue;
         int marks = 0;
         long step = io_snapshot_step(base, name, NULL);
-        if (step >= 0 || is_series_suffix(base + ln, &marks)) {
+        if (step >= 0 || is_series_suffix(base + ln, &marks) || is_step_solids(base + ln)) {
             if (!tmp && (marks || step >= 0))
                 *used = 1;
             ok = list_push(out, de->d_name, tmp ? -1 : step);
@@ -110,8 +123,13 @@ sph_status io_rundir_claim(const char *dir, const char *name, int overwrite, sph
         if (l.count > 0) /* a message that reads the same; qsort takes no NULL */
             qsort(l.v, (size_t)l.count, sizeof *l.v, by_name);
         strbuf b = STRBUF_INIT;
-        int nsnap = 0, first = -1, last = -1;
+        int nsnap = 0, first = -1, last = -1, nsol = 0;
+        const size_t ln = strlen(name);
         for (int i = 0; i < l.count; i++) {
+            if (is_step_solids(l.v[i] + ln)) { /* moving solids: counted, not named */
+                nsol++;
+                continue;
+            }
             if (io_snapshot_step(l.v[i], name, NULL) < 0) {
                 sb_printf(&b, "%s%s", b.len ? ", " : "", l.v[i]);
                 continue;
@@ -126,6 +144,9 @@ sph_status io_rundir_claim(const char *dir, const char *name, int overwrite, sph
         else if (nsnap > 1)
             sb_printf(&b, "%s%d snapshots %s .. %s", b.len ? ", " : "", nsnap, l.v[first],
                       l.v[last]);
+        if (nsol > 0)
+            sb_printf(&b, "%s%d per-step solids file%s", b.len ? ", " : "", nsol,
+                      nsol == 1 ? "" : "s");
         char *names = sb_take(&b);
         st = err_set(err, SPH_ERR_INPUT,
                      "%s already holds a run of scene '%s' (%s): give --overwrite to replace "

@@ -4,8 +4,9 @@
  *
  * Invariants:
  * - A series is the files of one scene name: <name>.xdmf, <name>_<step>.h5 (scheduled
- *   snapshots and checkpoints), <name>_energy.csv, <name>_used.yaml, and the ".tmp" of any
- *   of them that a killed run left. Nothing else in the directory is ever touched.
+ *   snapshots and checkpoints), <name>_energy.csv, <name>_used.yaml, <name>_solids.h5, the
+ *   moving solids' <name>_<step>_solids.h5, and the ".tmp" of any of them that a killed run
+ *   left. Nothing else in the directory is ever touched.
  * - A directory "holds a run" of a scene when it has its xdmf, a snapshot or its energy log.
  * - No exit, no abort, no global mutable state; rank 0 calls these, the caller agrees. */
 #ifndef SPH_IO_RUNDIR_H

@@ -103,7 +103,8 @@ static void xdmf_item(strbuf *b, const char *indent, size_t n, int ncomp, char k
 }
 
 /* The solids' grid of one time step (io/solids.h). */
-static void solids_grid(strbuf *b, const io_series *s, const char *name, int dim)
+static void solids_grid(strbuf *b, const io_series *s, const char *file, const char *name,
+                        int dim)
 {
     const int nv = dim == 2 ? 2 : 3;
     const size_t nc = s->solids_cells;
@@ -116,13 +117,13 @@ static void solids_grid(strbuf *b, const io_series *s, const char *name, int dim
     else
         sb_printf(b, "          <Topology TopologyType=\"Triangle\" NumberOfElements=\"%zu\">\n",
                   nc);
-    xdmf_item_in(b, "            ", nc, nv, 'l', s->solids_file, "solids", "connectivity");
+    xdmf_item_in(b, "            ", nc, nv, 'l', file, "solids", "connectivity");
     sb_printf(b, "          </Topology>\n");
     sb_printf(b, "          <Geometry GeometryType=\"%s\">\n", dim == 2 ? "XY" : "XYZ");
-    xdmf_item_in(b, "            ", nc * (size_t)nv, dim, 'd', s->solids_file, "solids", "points");
+    xdmf_item_in(b, "            ", nc * (size_t)nv, dim, 'd', file, "solids", "points");
     sb_printf(b, "          </Geometry>\n");
     sb_printf(b, "          <Attribute Name=\"solid\" AttributeType=\"Scalar\" Center=\"Cell\">\n");
-    xdmf_item_in(b, "            ", nc, 1, 'l', s->solids_file, "solids", "solid");
+    xdmf_item_in(b, "            ", nc, 1, 'l', file, "solids", "solid");
     sb_printf(b, "          </Attribute>\n");
     sb_printf(b, "        </Grid>\n");
 }
@@ -153,7 +154,9 @@ static char *series_xml(const io_series *s, const char *name)
         const io_series_entry *e = &s->e[i];
         char tbuf[40];
         io_fmt_double(tbuf, sizeof tbuf, e->time);
-        const int with_solids = s->solids_file[0] != 0;
+        /* moving solids: the entry's own solids file, else the series' shared one */
+        const char *solids = e->solids[0] ? e->solids : s->solids_file;
+        const int with_solids = solids[0] != 0;
         sb_printf(&b, "      <Grid Name=\"");
         sb_xml(&b, name);
         if (with_solids) {
@@ -188,7 +191,7 @@ static char *series_xml(const io_series *s, const char *name)
         }
         sb_printf(&b, "      </Grid>\n");
         if (with_solids) {
-            solids_grid(&b, s, name, dim);
+            solids_grid(&b, s, solids, name, dim);
             sb_printf(&b, "      </Grid>\n");
         }
     }
@@ -235,9 +238,28 @@ static int series_reserve(io_series *s, int need)
 sph_status io_series_add(io_series *s, const char *dir, const char *name, double time, long step,
                          size_t n, const char *file, sph_error *err)
 {
+    return io_series_add_solids(s, dir, name, time, step, n, file, NULL, err);
+}
+
+int io_series_solids_name(const char *file, char *out, size_t cap)
+{
+    const size_t n = strlen(file);
+    if (n < 3 || strcmp(file + n - 3, ".h5") != 0)
+        return 0;
+    int k = snprintf(out, cap, "%.*s_solids.h5", (int)(n - 3), file);
+    return k > 0 && (size_t)k < cap;
+}
+
+sph_status io_series_add_solids(io_series *s, const char *dir, const char *name, double time,
+                                long step, size_t n, const char *file, const char *solids,
+                                sph_error *err)
+{
     if (!file || strlen(file) >= sizeof s->e[0].file)
         return err_set(err, SPH_ERR_INPUT, "snapshot name too long for the series: %s",
                        file ? file : "(null)");
+    if (solids && strlen(solids) >= sizeof s->e[0].solids)
+        return err_set(err, SPH_ERR_INPUT, "solids file name too long for the series: %s",
+                       solids);
     if (s->dim == 0 || s->nfields == 0) {
         char path[IO_PATH_MAX];
         int ok = io_join_path(path, sizeof path, dir, file) && series_describe_from(s, path);
@@ -258,6 +280,8 @@ sph_status io_series_add(io_series *s, const char *dir, const char *name, double
     e->step = step;
     e->n = n;
     snprintf(e->file, sizeof e->file, "%s", file);
+    if (solids)
+        snprintf(e->solids, sizeof e->solids, "%s", solids);
     return series_write(s, dir, name, err);
 }
 
@@ -266,6 +290,66 @@ void io_series_free(io_series *s)
     free(s->e);
     s->e = NULL;
     s->count = s->cap = 0;
+}
+
+/* moving solids: 1 when <dir>/<file> is a solids file of `cells` cells of dimension dim
+ * (what io_solids_write writes; a torn one never has its final name, but a foreign or
+ * damaged file may). */
+static int solids_file_sound(const char *dir, const char *file, size_t cells, int dim)
+{
+    char path[IO_PATH_MAX];
+    if (!io_join_path(path, sizeof path, dir, file))
+        return 0;
+    io_h5_quiet q;
+    io_h5_quiet_begin(&q);
+    int ok = 0;
+    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f >= 0) {
+        int64_t nc = -1, d = 0;
+        ok = io_h5_get_num_attr(f, "cell_count", H5T_NATIVE_INT64, &nc) &&
+             io_h5_get_num_attr(f, "dimension", H5T_NATIVE_INT64, &d) && nc >= 0 &&
+             (size_t)nc == cells && (dim == 0 || d == dim) && (d == 2 || d == 3);
+        hid_t ds = ok ? H5Dopen2(f, "solids/points", H5P_DEFAULT) : -1;
+        ok = ok && ds >= 0;
+        if (ds >= 0) {
+            hid_t sp = H5Dget_space(ds);
+            hsize_t dims[2] = {0, 0};
+            ok = sp >= 0 && H5Sget_simple_extent_ndims(sp) == 2 &&
+                 H5Sget_simple_extent_dims(sp, dims, NULL) == 2 &&
+                 dims[0] == cells * (size_t)(d == 2 ? 2 : 3) && dims[1] == (hsize_t)d;
+            if (sp >= 0)
+                H5Sclose(sp);
+            H5Dclose(ds);
+        }
+        H5Fclose(f);
+    }
+    io_h5_quiet_end(&q);
+    return ok;
+}
+
+/* moving solids: each scanned entry's per-step solids file, when it is sound; the others
+ * fall back to the shared file and are named in solids_note. */
+static void scan_solids(io_series *s, const char *dir)
+{
+    int bad = 0;
+    char first[256] = "";
+    for (int i = 0; i < s->count; i++) {
+        io_series_entry *e = &s->e[i];
+        char file[sizeof e->solids] = "";
+        e->solids[0] = 0;
+        if (io_series_solids_name(e->file, file, sizeof file) &&
+            solids_file_sound(dir, file, s->solids_cells, s->dim))
+            memcpy(e->solids, file, sizeof file);
+        else if (bad++ == 0)
+            snprintf(first, sizeof first, "%s", file);
+    }
+    s->solids_note[0] = 0;
+    if (bad)
+        snprintf(s->solids_note, sizeof s->solids_note,
+                 "%d per-step solids file%s missing or unreadable (%s%s): the series shows "
+                 "the solids at their built places at %s",
+                 bad, bad == 1 ? "" : "s", first, bad > 1 ? " and others" : "",
+                 bad == 1 ? "that step" : "those steps");
 }
 
 static int entry_cmp(const void *a, const void *b)
@@ -319,6 +403,8 @@ sph_status io_series_scan(io_series *s, const char *dir, const char *name, long 
         return st;
     if (s->count > 1) /* a fresh directory has none: qsort must not see a NULL array */
         qsort(s->e, (size_t)s->count, sizeof *s->e, entry_cmp);
+    if (s->solids_moving)
+        scan_solids(s, dir);
     if (s->count > 0 && (s->dim == 0 || s->nfields == 0)) {
         char path[IO_PATH_MAX];
         if (io_join_path(path, sizeof path, dir, s->e[0].file))
@@ -336,21 +422,26 @@ sph_status io_series_prune(io_series *s, const char *dir, const char *name, int 
     if (have <= keep)
         return SPH_OK;
     int drop = have - keep, ndrop = 0, k = 0;
-    char(*gone)[sizeof s->e[0].file] = malloc((size_t)drop * sizeof *gone);
+    /* moving solids: each dropped checkpoint's own solids file goes too (2 names a drop) */
+    const int per = s->solids_moving ? 2 : 1;
+    char(*gone)[sizeof s->e[0].file] = malloc((size_t)drop * (size_t)per * sizeof *gone);
     if (!gone)
         return err_set(err, SPH_ERR_RUNTIME, "out of memory pruning the checkpoints of %s", name);
     /* The entries are sorted by step: the first checkpoints are the oldest. */
     for (int i = 0; i < s->count; i++) {
-        if (s->e[i].checkpoint && ndrop < drop)
+        if (s->e[i].checkpoint && ndrop < drop * per) {
             memcpy(gone[ndrop++], s->e[i].file, sizeof gone[0]);
-        else
+            if (per == 2 && !io_series_solids_name(s->e[i].file, gone[ndrop++], sizeof gone[0]))
+                gone[ndrop - 1][0] = 0;
+        } else
             s->e[k++] = s->e[i];
     }
     s->count = k;
     sph_status st = series_write(s, dir, name, err);
     for (int i = 0; st == SPH_OK && i < ndrop; i++) {
         char path[IO_PATH_MAX];
-        if (io_join_path(path, sizeof path, dir, gone[i]) && remove(path) != 0 && errno != ENOENT)
+        if (gone[i][0] && io_join_path(path, sizeof path, dir, gone[i]) && remove(path) != 0 &&
+            errno != ENOENT)
             st = err_set(err, SPH_ERR_RUNTIME, "cannot remove the old checkpoint %s: %s", path,
                          strerror(errno));
     }

@@ -15,6 +15,9 @@
  *   two uniform grids, the particles (first) and the solids (triangles or segments with a
  *   cell attribute `solid`), with the Time on the collection; without one the text is
  *   byte for byte what it was before solids were drawn.
+ * - Moving solids: an entry with its own solids file (io_series_entry.solids, written next to
+ *   its snapshot at the snapshot's poses) references that file; every other entry the shared
+ *   one, so a scene whose bodies do not move gives the same text as before.
  * - No exit, no abort, no global mutable state; HDF5's error printing is silenced while a
  *   snapshot is read for the series. */
 #ifndef SPH_IO_XDMF_H
@@ -34,6 +37,9 @@ typedef struct io_series_entry {
     size_t n;
     char file[256]; /* relative to the xdmf's directory */
     int checkpoint; /* 1: a checkpoint (root attribute checkpoint = 1), which may be pruned */
+    /* moving solids: this time's solids file, io_series_solids_name(file) ("" = the shared
+     * solids_file of the series) */
+    char solids[256];
 } io_series_entry;
 
 typedef struct io_series {
@@ -51,6 +57,11 @@ typedef struct io_series {
      * io_series_scan leaves it. */
     char solids_file[256];
     size_t solids_cells;
+    /* moving solids: 1 when the scene's bodies move, so each snapshot has its own solids file
+     * (the same cells posed at its time) next to it; io_series_scan then looks for them and
+     * names in solids_note the ones it could not use (those steps fall back to solids_file). */
+    int solids_moving;
+    char solids_note[512];
 } io_series;
 
 /* Record a snapshot and rewrite <dir>/<name>.xdmf whole (temp + rename).
@@ -64,18 +75,28 @@ typedef struct io_series {
  *   6 Tensor6, 9 Tensor, anything else Matrix. */
 sph_status io_series_add(io_series *s, const char *dir, const char *name, double time, long step,
                          size_t n, const char *file, sph_error *err);
+/* The same with this time's solids file (relative to dir; NULL or "": the shared one). */
+sph_status io_series_add_solids(io_series *s, const char *dir, const char *name, double time,
+                                long step, size_t n, const char *file, const char *solids,
+                                sph_error *err);
+/* The per-step solids file of snapshot `file`: "<stem>_solids.h5" for "<stem>.h5" (never a
+ * snapshot name, io_snapshot_step); 0 when file does not end in .h5 or out is too small. */
+int io_series_solids_name(const char *file, char *out, size_t cap);
 void io_series_free(io_series *s);
 /* Rebuild a series from the snapshots <dir>/<name>_*.h5 with step <= max_step (on restart,
  * so the continued run's xdmf lists earlier snapshots too). Missing files are skipped.
  * Only names <name>_<6 or more digits>.h5 with a sound seal count (others are skipped); entries are
  * sorted by step; the xdmf itself is rewritten by the next io_series_add. dim and the field
  * list are filled from the first snapshot when zero (as in io_series_add). A file whose
- * seal says checkpoint 1 is marked as a checkpoint. */
+ * seal says checkpoint 1 is marked as a checkpoint. With solids_moving (and solids_cells) set
+ * by the caller, each entry takes its per-step solids file when that holds solids_cells cells
+ * (a missing or unreadable one: the shared file, and a line in solids_note). */
 sph_status io_series_scan(io_series *s, const char *dir, const char *name, long max_step,
                           sph_error *err);
 /* Keep the newest `keep` checkpoint entries: the older ones leave the series, the xdmf is
  * rewritten without them, and only then are their files removed, so the series never names
- * a missing file. Entries that are not checkpoints (scheduled snapshots) are never touched. */
+ * a missing file. Entries that are not checkpoints (scheduled snapshots) are never touched.
+ * A removed checkpoint's per-step solids file (solids_moving) is removed with it. */
 sph_status io_series_prune(io_series *s, const char *dir, const char *name, int keep,
                            sph_error *err);
 
