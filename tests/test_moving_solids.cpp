@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -154,16 +155,24 @@ TEST(MovingSolidsRun, EachSnapshotDrawsThePistonAtItsTimeAndARestartKeepsThem)
     for (long step : {0L, 20L, 40L, 60L})
         EXPECT_EQ(count_of(again, stem(step) + "_solids.h5:/solids/points"), 1u) << step;
 
-    // A missing per-step file does not break a restart: that step falls back to the built
-    // surfaces, with a warning naming the file.
+    // A missing or torn per-step file does not break a restart: those steps fall back to
+    // the built surfaces, with a warning naming the first.
     ASSERT_EQ(std::remove((d + "/" + stem(0) + "_solids.h5").c_str()), 0);
+    {
+        FILE *f = std::fopen((d + "/" + stem(20) + "_solids.h5").c_str(), "w");
+        ASSERT_NE(f, nullptr);
+        std::fputs("torn\n", f);
+        std::fclose(f);
+    }
     ASSERT_EQ(run("OMP_NUM_THREADS=2 timeout 300 " + sph_exe() + " run --restart " + d + "/" +
                   stem(60) + ".h5 --steps 20 --snapshot-every 20 --out " + d + " 2>&1", &out), 0)
         << out;
     EXPECT_NE(out.find("warning"), std::string::npos) << out;
     EXPECT_NE(out.find(stem(0) + "_solids.h5"), std::string::npos) << out;
     const std::string fallback = read_file(d + "/" + kName + ".xdmf");
-    EXPECT_EQ(count_of(fallback, std::string(kName) + "_solids.h5:/solids/points"), 1u);
+    EXPECT_NE(out.find("2 per-step solids files"), std::string::npos) << out;
+    EXPECT_EQ(count_of(fallback, std::string(kName) + "_solids.h5:/solids/points"), 2u);
+    EXPECT_EQ(count_of(fallback, stem(40) + "_solids.h5:/solids/points"), 1u);
     EXPECT_EQ(count_of(fallback, stem(80) + "_solids.h5:/solids/points"), 1u);
     expect_posed(d, 80);
 
