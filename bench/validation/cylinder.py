@@ -29,7 +29,6 @@ metric misses its target.
 usage: cylinder.py [--sph PATH] [--out DIR] [--quick] [--loose] [--threads 1] [--analyse-only]
 """
 import argparse
-import csv
 import math
 import os
 import shutil
@@ -45,7 +44,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from summary import write_summary  # noqa: E402
+from summary import read_probes, write_summary  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 SCENE = REPO / "drivers" / "scenes" / "cylinder_in_tank_2d.yaml"
@@ -79,10 +78,7 @@ def main():
                         "--set", "output.interval=%g" % end], check=True, env=env)
     wall = time.time() - t0
 
-    with open(run_dir / "cylinder_in_tank_2d_probes.csv") as f:
-        rows = list(csv.reader(f))
-    head, data = rows[0], np.array([[float(v) for v in r] for r in rows[1:]])
-    col = {name: data[:, i] for i, name in enumerate(head)}
+    col = read_probes(run_dir / "cylinder_in_tank_2d_probes.csv")
     t = col["time"]
     win = t >= 0.5 * end
     b = RHO * G * math.pi * R * R

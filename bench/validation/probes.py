@@ -31,7 +31,6 @@ Exits 1 when a metric misses its target.
 usage: probes.py --sph PATH [--out DIR] [--quick] [--loose] [--threads 1]
 """
 import argparse
-import csv
 import os
 import shutil
 import subprocess
@@ -46,7 +45,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from summary import write_summary  # noqa: E402
+from summary import read_probes, write_summary  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 SCENE = REPO / "drivers" / "scenes" / "hydrostatic_tank_wcsph.yaml"
@@ -104,10 +103,7 @@ def main():
                     "--set", "output.interval=%g" % end], check=True, env=env)
     wall = time.time() - t0
 
-    with open(run_dir / (CASE + "_probes.csv")) as f:
-        rows = list(csv.reader(f))
-    head, data = rows[0], np.array([[float(v) for v in r] for r in rows[1:]])
-    col = {name: data[:, i] for i, name in enumerate(head)}
+    col = read_probes(run_dir / (CASE + "_probes.csv"))
     t = col["time"]
     win = t >= 0.5 * end
     b = RHO * G * V
