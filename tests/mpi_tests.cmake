@@ -17,7 +17,7 @@ if(SPH_HAVE_MPI)
   foreach(case equivalence_2d equivalence_3d equivalence_bounded equivalence_rk4_emitter equivalence_open
                equivalence_adaptive_leapfrog equivalence_wcsph equivalence_wcsph_dynamic_rk4
                equivalence_shapes_2d equivalence_stl_3d equivalence_periodic equivalence_files equivalence_shifting probes halo migration
-               balance restart failure parallel_snapshot verify disk_full layout
+               balance restart failure memory parallel_snapshot verify disk_full layout
                equivalence_motion
                equivalence_bounded_total) # energy bound: integrator.energy_bound total
     set(extra "")

@@ -17,6 +17,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "base/comm.h"
 #include "integrators/integrator.h"
 #include "measure/probes.h"
 #include "particles/build.h"
@@ -184,15 +185,33 @@ static sph_status check_costs(const scene *sc, const scheme_ops *sch, sph_error 
     const double per = 3.0 * sc->dim * sizeof(double) + 6.0 * sizeof(double) +
                        NBR_MASK_WORDS * sizeof(int64_t) + sc->dim * sizeof(double) +
                        3.0 * sizeof(uint32_t);
-    const double bytes = n * per + cells * sizeof(uint32_t);
+    /* Under MPI a rank holds its slab and the halo layers on both sides of it (its grid
+     * window: particles/cells.h), and a node holds the most ranks any node holds
+     * (comm_node_ranks); the share assumes the particles spread evenly over the layers. */
+    const int ranks = comm_size(), per_node = comm_node_ranks();
+    double share = 1.0;
+    if (ranks > 1) {
+        const double len = sc->domain.hi[axis] - sc->domain.lo[axis] +
+                           (sc->periodic[axis] ? 0.0 : 2.0 * layers * sc->spacing);
+        const double nl = fmax(1.0, floor(len * CELLS_REACH / support));
+        share = fmin(1.0, (ceil(nl / ranks) + 2.0 * CELLS_REACH) / nl);
+    }
+    const double node_share = fmin(1.0, share * per_node);
+    const double bytes = (n * per + cells * sizeof(uint32_t)) * node_share;
     const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
     const double avail = pages > 0 && page > 0 ? (double)pages * (double)page : INFINITY;
-    if (bytes > avail)
-        return scene_fail_key(sc, n * per >= cells * sizeof(uint32_t) ? nkey : hkey,
-                              err,
+    const char *key = n * per >= cells * sizeof(uint32_t) ? nkey : hkey;
+    if (bytes > avail && ranks == 1)
+        return scene_fail_key(sc, key, err,
                               "the run needs at least %.3g GB (%.3g particles of %.0f bytes, "
                               "%.3g cells); this machine has %.3g GB",
                               bytes / 1e9, n, per, cells, avail / 1e9);
+    if (bytes > avail)
+        return scene_fail_key(sc, key, err,
+                              "the run needs at least %.3g GB a node (%.3g particles of %.0f "
+                              "bytes, %.3g cells, over %d ranks, %d on a node); this node has "
+                              "%.3g GB",
+                              bytes / 1e9, n, per, cells, ranks, per_node, avail / 1e9);
     return SPH_OK;
 }
 

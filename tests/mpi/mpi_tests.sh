@@ -479,6 +479,20 @@ Y
         fail "the 3-rank message differs from the one-rank message: $out / $ref"
     echo "failure: 3 ranks stopped with exit 1 in $took s, the one-rank message: $(printf '%s\n' "$out" | grep 'check domain')"
     ;;
+memory)
+    # A scene that needs more memory than this node has: on 3 ranks (all on this node, so the
+    # node holds the whole run) every rank refuses it with the same key, within the time
+    # bound, and the message gives the ranks and the ranks a node holds.
+    start=$(date +%s)
+    out=$(timeout 120 "${mpirun[@]}" -n 3 "$sph" check "$src/tests/bad_scenes/bad_memory.yaml" 2>&1); rc=$?
+    took=$(( $(date +%s) - start ))
+    [ "$rc" != 0 ] || fail "accepted: $out"
+    [ "$rc" != 124 ] || fail "hung: $out"
+    [ "$took" -lt 100 ] || fail "took $took s"
+    n=$(printf '%s\n' "$out" | grep -c "key 'fluid.spacing': the run needs at least .* GB a node (.* over 3 ranks, 3 on a node)")
+    [ "$n" -ge 1 ] || fail "want the per-node message: $out"
+    echo "memory: 3 ranks refused in $took s: $(printf '%s\n' "$out" | grep -m1 'a node')"
+    ;;
 disk_full)
     # A disk that fills under a 3-rank parallel write: exit 1 with the system's message, no
     # signal and no hang (no rank left in a collective call another rank gave up), no

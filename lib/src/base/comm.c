@@ -11,6 +11,8 @@
 #endif
 
 static int comm_started_here; /* process-wide by nature: MPI itself is process-wide */
+static int comm_node_most = 1;  /* the most ranks one node holds, counted once (comm_init) */
+static int comm_node_counted;
 
 static int comm_active(void)
 {
@@ -20,18 +22,38 @@ static int comm_active(void)
     return ok && !fin;
 }
 
+/* The ranks sharing a node (MPI_COMM_TYPE_SHARED), the most over all nodes, so that every
+ * rank holds the same figure and a check that uses it gives every rank the same verdict. */
+static void comm_count_node_ranks(void)
+{
+    if (comm_node_counted || !comm_active())
+        return;
+    comm_node_counted = 1;
+    int n = 1;
+    MPI_Comm node;
+    if (MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node) ==
+        MPI_SUCCESS) {
+        MPI_Comm_size(node, &n);
+        MPI_Comm_free(&node);
+    }
+    MPI_Allreduce(MPI_IN_PLACE, &n, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    comm_node_most = n;
+}
+
 void comm_init(void)
 {
-    if (comm_active())
-        return;
     /* Launched by mpiexec (Open MPI, MPICH/Hydra, Slurm's PMI): start MPI; otherwise stay
      * serial, so a plain run needs no MPI runtime. */
-    if (getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMI_SIZE") || getenv("PMIX_RANK")) {
+    if (!comm_active() &&
+        (getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMI_SIZE") || getenv("PMIX_RANK"))) {
         int provided;
         MPI_Init_thread(NULL, NULL, MPI_THREAD_FUNNELED, &provided);
         comm_started_here = 1;
     }
+    comm_count_node_ranks();
 }
+
+int comm_node_ranks(void) { return comm_active() ? comm_node_most : 1; }
 
 void comm_finalize(void)
 {
@@ -251,6 +273,7 @@ void comm_init(void) {}
 void comm_finalize(void) {}
 int comm_rank(void) { return 0; }
 int comm_size(void) { return 1; }
+int comm_node_ranks(void) { return 1; }
 sph_status comm_agree(sph_status local, sph_error *err) { return local; }
 double comm_max_d(double x) { return x; }
 double comm_min_d(double x) { return x; }

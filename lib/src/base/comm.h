@@ -28,6 +28,9 @@ void comm_init(void);
 void comm_finalize(void);
 int comm_rank(void);
 int comm_size(void);
+/* The most ranks that share one node (1 without MPI): counted once by comm_init, which every
+ * rank calls, so it needs no collective afterwards and is the same on every rank. */
+int comm_node_ranks(void);
 
 /* The worst status over all ranks; on failure every rank's err holds the message of the
  * lowest failing rank. */
