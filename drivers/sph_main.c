@@ -3,7 +3,7 @@
  *   sph run [SCENE.yaml] [--out DIR] [--set KEY=VALUE ...] [--steps N]
  *           [--snapshot-every N] [--restart FILE.h5 | latest] [--overwrite] [--quiet]
  *           [--max-wall-time T] [--checkpoint-every T] [--keep-checkpoints K]
- *   sph check SCENE.yaml [--set KEY=VALUE ...]
+ *   sph check SCENE.yaml [--set KEY=VALUE ...] [--build] [--ranks N[:K]]
  *   sph info FILE.h5 [--verify]
  *   sph --help | --version
  *
@@ -15,6 +15,7 @@
  * the signal to sph_request_stop) and chooses the exit code; the library decides when, at
  * the same step on every rank, and writes the snapshot. */
 #define _GNU_SOURCE /* sched_getaffinity, CPU_COUNT */
+#include <limits.h>
 #include <sched.h>
 #include <signal.h>
 #include <stdio.h>
@@ -47,10 +48,12 @@ static const char *usage_text =
     "      SIGTERM, SIGINT, SIGUSR1 or a file DIR/stop: finish the step, write a snapshot,\n"
     "        exit 3; a second SIGTERM or SIGINT ends the process at once.\n"
     "      --timings prints the seconds spent per stage (rank 0's) when the run ends.\n"
-    "  sph check SCENE.yaml [--set KEY=VALUE ...] [--build]\n"
+    "  sph check SCENE.yaml [--set KEY=VALUE ...] [--build] [--ranks N[:K]]\n"
     "      Validate a scene and print every resolved key and where its value came from.\n"
     "      --build also makes the particles and checks the start state as run does (the\n"
     "      rates at t = 0, the failure checks), writing nothing, and prints their count.\n"
+    "      --ranks N:K checks the memory and the slabs for a run on N ranks, K on a node\n"
+    "        (default 1), against this machine's memory as one node's.\n"
     "  sph info FILE.h5 [--verify]\n"
     "      Print a snapshot's header. --verify also reads every dataset and checks its\n"
     "      checksum and the ranges a restart needs (exit 2 naming what is wrong).\n"
@@ -91,6 +94,22 @@ static int parse_long(const char *s, long *out)
     return 1;
 }
 
+/* N or N:K (the ranks, the ranks a node holds; K is 1 when not given), positive ints. */
+static int parse_ranks(const char *s, long *n, long *k)
+{
+    char buf[32];
+    const size_t len = strlen(s);
+    if (len >= sizeof buf)
+        return 0;
+    memcpy(buf, s, len + 1);
+    char *colon = strchr(buf, ':');
+    if (colon)
+        *colon = '\0';
+    *k = 1;
+    return parse_long(buf, n) && *n > 0 && *n <= INT_MAX &&
+           (!colon || (parse_long(colon + 1, k) && *k > 0 && *k <= INT_MAX));
+}
+
 /* Seconds, or [[HH:]MM:]SS (Slurm's --time style); fractions allowed in the seconds. */
 static int parse_duration(const char *s, double *out)
 {
@@ -126,6 +145,7 @@ typedef struct cli {
     long steps, snap_every, keep_ckpt;
     double max_wall, ckpt_every; /* < 0: not given */
     int quiet, timings, overwrite, latest, build;
+    long plan_ranks, plan_node_ranks; /* check --ranks N[:K]; 0: not given */
 } cli;
 
 static int parse_cli(int argc, char **argv, int first, cli *c, int allow_run_opts)
@@ -176,6 +196,12 @@ static int parse_cli(int argc, char **argv, int first, cli *c, int allow_run_opt
             i++;
         } else if (!allow_run_opts && strcmp(a, "--build") == 0) {
             c->build = 1;
+        } else if (!allow_run_opts && strcmp(a, "--ranks") == 0) {
+            if (!has_next || !parse_ranks(argv[i + 1], &c->plan_ranks, &c->plan_node_ranks))
+                return usage_error("--ranks needs N or N:K, positive integers (the ranks, the "
+                                   "ranks a node holds)",
+                                   has_next ? argv[i + 1] : NULL);
+            i++;
         } else if (allow_run_opts && strcmp(a, "--overwrite") == 0) {
             c->overwrite = 1;
         } else if (allow_run_opts && strcmp(a, "--quiet") == 0) {
@@ -190,6 +216,9 @@ static int parse_cli(int argc, char **argv, int first, cli *c, int allow_run_opt
             return usage_error("more than one scene file given", a);
         }
     }
+    if (c->build && c->plan_ranks > 1)
+        return usage_error("--build makes the whole run's particles in this process; use "
+                           "--ranks without it", NULL);
     c->latest = c->restart && strcmp(c->restart, "latest") == 0;
     if (c->latest && c->overwrite)
         return usage_error("--overwrite would remove the run --restart latest continues", NULL);
@@ -478,6 +507,8 @@ static int cmd_check(int argc, char **argv)
         return 1;
     sph_status st = load_scene(sim, &c);
     const char *yaml = NULL;
+    if (st == SPH_OK && c.plan_ranks > 0)
+        st = sph_sim_plan_ranks(sim, (int)c.plan_ranks, (int)c.plan_node_ranks);
     if (st == SPH_OK)
         st = sph_sim_resolved_scene(sim, &yaml);
     if (st != SPH_OK)

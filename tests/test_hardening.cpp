@@ -9,6 +9,7 @@
 #include <fstream>
 #include <string>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "io/energy_log.h"
 #include "state.h"
@@ -99,6 +100,38 @@ TEST(Hardening, FineSpacingAndMissingAxisFailInCheckToo)
                    "--set decomposition.axis: axis z does not exist in 2D");
     expect_refused("dam_break_3d.yaml", "--set fluid.spacing=0.0005",
                    "--set fluid.spacing: the run needs at least");
+}
+
+// `check --ranks N:K` checks a run on N ranks, K a node: a rank holds its slab and the halo
+// layers on both sides (CELLS_REACH = 2 layers of cells of half the support), a node K of
+// them. tests/bad_scenes/bad_memory.yaml: 3.94e9 particles over 400 cell layers along x
+// (1.6 m, support 0.008 m), about 710 GB in all: too much for one node of this machine, about
+// 710 GB x (1 + 4) / 400 = 8.9 GB a node on 400 ranks one a node.
+TEST(Hardening, CheckRanksCountsARanksSlabAndANodesRanks)
+{
+    const double mem = (double)sysconf(_SC_PHYS_PAGES) * (double)sysconf(_SC_PAGESIZE);
+    if (mem < 12e9 || mem > 700e9)
+        GTEST_SKIP() << "the case is sized for 12-700 GB of memory; this machine has " << mem / 1e9;
+    const std::string bad = source_dir() + "/tests/bad_scenes/bad_memory.yaml";
+    std::string out;
+    EXPECT_EQ(sph("check " + bad, &out), 2) << out;
+    EXPECT_TRUE(contains(out, "key 'fluid.spacing': the run needs at least")) << out;
+    EXPECT_EQ(sph("check " + bad + " --ranks 200:1", &out), 0) << out;
+    // The same ranks, 200 on one node: the node holds the whole run again.
+    EXPECT_EQ(sph("check " + bad + " --ranks 200:200", &out), 2) << out;
+    EXPECT_TRUE(contains(out, "a node (3.94e+09 particles of")) << out;
+    EXPECT_TRUE(contains(out, "over 200 ranks, 200 on a node)")) << out;
+    // 201 ranks need 402 layers, 2 each: the decomposition would refuse them, so check does.
+    EXPECT_EQ(sph("check " + bad + " --ranks 201", &out), 2) << out;
+    EXPECT_TRUE(contains(out, "key 'decomposition.axis': 201 ranks need at least 402 cell layers "
+                              "along x, the grid has 400"))
+        << out;
+    // Usage errors: exit 2 naming the value.
+    for (const char *v : {"0", "4:0", "4:8", "x", "4:", "99999999999", "1048577"}) {
+        EXPECT_EQ(sph("check " + bad + " --ranks " + v, &out), 2) << v << ": " << out;
+        EXPECT_TRUE(contains(out, v)) << out;
+    }
+    EXPECT_EQ(sph("check " + bad + " --ranks 64 --build", &out), 2) << out;
 }
 
 TEST(Hardening, InitialStateIsCheckedBeforeTheFirstSnapshot)

@@ -75,7 +75,7 @@ struct Scene {
         return scene_load_file(&s, path.c_str(), &err);
     }
     sph_status set(const char *key, const char *value) { return scene_set(&s, key, value, &err); }
-    sph_status finalize() { return model_finalize_scene(&s, &err); }
+    sph_status finalize() { return model_finalize_scene(&s, 0, 0, &err); }
     std::string dump() const
     {
         char *d = scene_dump(&s);

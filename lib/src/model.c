@@ -128,7 +128,8 @@ static double scene_particle_estimate(const scene *sc, int layers, double *emitt
  * decomposition axis against the dimension, the cells of the grid, and the memory the
  * particles and cells need against this machine's (estimated from the counts, before any
  * allocation). Messages name the key that sets the value (scene_fail_key). */
-static sph_status check_costs(const scene *sc, const scheme_ops *sch, sph_error *err)
+static sph_status check_costs(const scene *sc, const scheme_ops *sch, int plan_ranks,
+                              int plan_node_ranks, sph_error *err)
 {
     const char *hkey = scene_h_key(sc);
     kernel_t k[4];
@@ -185,15 +186,23 @@ static sph_status check_costs(const scene *sc, const scheme_ops *sch, sph_error 
     const double per = 3.0 * sc->dim * sizeof(double) + 6.0 * sizeof(double) +
                        NBR_MASK_WORDS * sizeof(int64_t) + sc->dim * sizeof(double) +
                        3.0 * sizeof(uint32_t);
-    /* Under MPI a rank holds its slab and the halo layers on both sides of it (its grid
-     * window: particles/cells.h), and a node holds the most ranks any node holds
-     * (comm_node_ranks); the share assumes the particles spread evenly over the layers. */
-    const int ranks = comm_size(), per_node = comm_node_ranks();
+    /* Under MPI (or a plan: sph_sim_plan_ranks) a rank holds its slab and the halo layers on
+     * both sides of it (its grid window: particles/cells.h), and a node holds the most ranks
+     * any node holds; the share assumes the particles spread evenly over the layers. A slab
+     * needs CELLS_REACH layers at least, as the decomposition does (particles/decomp.c). */
+    const int ranks = plan_ranks > 0 ? plan_ranks : comm_size();
+    const int per_node = plan_ranks > 0 ? plan_node_ranks : comm_node_ranks();
     double share = 1.0;
     if (ranks > 1) {
         const double len = sc->domain.hi[axis] - sc->domain.lo[axis] +
                            (sc->periodic[axis] ? 0.0 : 2.0 * layers * sc->spacing);
         const double nl = fmax(1.0, floor(len * CELLS_REACH / support));
+        if ((double)ranks * CELLS_REACH > nl)
+            return scene_fail_key(sc, "decomposition.axis", err,
+                                  "%d ranks need at least %d cell layers along %c, the grid has "
+                                  "%.0f (cells of %g m); use fewer ranks or a larger domain",
+                                  ranks, ranks * CELLS_REACH, 'x' + axis, nl,
+                                  support / CELLS_REACH);
         share = fmin(1.0, (ceil(nl / ranks) + 2.0 * CELLS_REACH) / nl);
     }
     const double node_share = fmin(1.0, share * per_node);
@@ -215,14 +224,14 @@ static sph_status check_costs(const scene *sc, const scheme_ops *sch, sph_error 
     return SPH_OK;
 }
 
-sph_status model_finalize_scene(scene *sc, sph_error *err)
+sph_status model_finalize_scene(scene *sc, int plan_ranks, int plan_node_ranks, sph_error *err)
 {
     sph_status st = scene_finalize(sc, err);
     const scheme_ops *sch = scheme_for(sc->scheme);
     if (st == SPH_OK && sch)
         st = sch->check_scene(sc, err);
     if (st == SPH_OK && sch)
-        st = check_costs(sc, sch, err);
+        st = check_costs(sc, sch, plan_ranks, plan_node_ranks, err);
     return st;
 }
 

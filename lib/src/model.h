@@ -9,8 +9,9 @@ extern "C" {
 #endif
 
 /* The scene's own checks and derived values (scene_finalize), then its scheme's checks:
- * what `sph check` and init both run. */
-sph_status model_finalize_scene(scene *sc, sph_error *err);
+ * what `sph check` and init both run. plan_ranks > 0: the memory and slab checks count
+ * that many ranks, plan_node_ranks a node, instead of the ranks running. */
+sph_status model_finalize_scene(scene *sc, int plan_ranks, int plan_node_ranks, sph_error *err);
 /* The scheme and integrator from their tables; the model.* switches; gravity. */
 sph_status model_choose(sph_sim *sim);
 /* The kernels of each use, the largest support, the slab axis and the grid (which covers

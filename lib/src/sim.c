@@ -41,7 +41,26 @@
 
 const char *sph_version(void) { return SPH_VERSION_STRING; }
 
-static sph_status finalize_scene(sph_sim *sim) { return model_finalize_scene(&sim->sc, &sim->err); }
+static sph_status finalize_scene(sph_sim *sim)
+{
+    return model_finalize_scene(&sim->sc, sim->plan_ranks, sim->plan_node_ranks, &sim->err);
+}
+
+sph_status sph_sim_plan_ranks(sph_sim *sim, int ranks, int ranks_per_node)
+{
+    if (sim->initialised)
+        return err_set(&sim->err, SPH_ERR_INPUT, "--ranks: the simulation already started");
+    if (ranks < 1 || ranks > SPH_PLAN_MAX_RANKS)
+        return err_set(&sim->err, SPH_ERR_INPUT, "--ranks %d: the ranks must be 1 to %d", ranks,
+                       SPH_PLAN_MAX_RANKS);
+    if (ranks_per_node < 1 || ranks_per_node > ranks)
+        return err_set(&sim->err, SPH_ERR_INPUT,
+                       "--ranks %d:%d: the ranks a node holds must be 1 to the ranks, %d", ranks,
+                       ranks_per_node, ranks);
+    sim->plan_ranks = ranks;
+    sim->plan_node_ranks = ranks_per_node;
+    return SPH_OK;
+}
 
 /* ---------------------------------------------------------------- handle and scene */
 

@@ -183,6 +183,7 @@ struct sph_sim {
     size_t n_global; /* particles over all ranks, at the last observation */
     int pass_failed; /* a pass could not get scratch memory */
     int mask_valid;  /* f.nmask holds this rates call's density neighbours */
+    int plan_ranks, plan_node_ranks; /* sph_sim_plan_ranks; 0: the ranks running */
 
     sim_clock clock;
     sim_step_stats stats;

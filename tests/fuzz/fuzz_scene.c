@@ -23,7 +23,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     memset(&s, 0, sizeof s);
     memset(&err, 0, sizeof err);
     if (scene_parse(&s, text, "fuzz.yaml", &err) == SPH_OK)
-        (void)model_finalize_scene(&s, &err);
+        (void)model_finalize_scene(&s, 0, 0, &err);
     scene_free(&s);
     free(text);
     return 0;

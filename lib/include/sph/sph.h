@@ -66,6 +66,15 @@ sph_status sph_sim_set(sph_sim *sim, const char *key, const char *value);
  * digest together). */
 sph_status sph_sim_load_scene_from_snapshot(sph_sim *sim, const char *path);
 
+/* Check the scene for a run on `ranks` ranks, `ranks_per_node` of them on a node, rather
+ * than on the ranks running now (`sph check --ranks N:K` on a login node): the memory check
+ * then counts a rank's slab with its halo, a node's ranks against this machine's memory, and
+ * refuses more ranks than the slab axis has layers for, as the run would. Only the checks
+ * use it; a run decomposes over the ranks it has. Before init; 1 <= ranks <= 2^20,
+ * 1 <= ranks_per_node <= ranks. */
+#define SPH_PLAN_MAX_RANKS (1 << 20)
+sph_status sph_sim_plan_ranks(sph_sim *sim, int ranks, int ranks_per_node);
+
 /* The resolved scene as YAML, each key commented with "file" or "default". The returned
  * string is owned by the handle. Available after loading. */
 sph_status sph_sim_resolved_scene(sph_sim *sim, const char **yaml);
