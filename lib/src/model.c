@@ -194,8 +194,10 @@ static sph_status check_costs(const scene *sc, const scheme_ops *sch, int plan_r
     const int per_node = plan_ranks > 0 ? plan_node_ranks : comm_node_ranks();
     double share = 1.0;
     if (ranks > 1) {
-        const double len = sc->domain.hi[axis] - sc->domain.lo[axis] +
-                           (sc->periodic[axis] ? 0.0 : 2.0 * layers * sc->spacing);
+        /* the slab axis's layers as model_setup_kernels grids it (same arithmetic) */
+        const int wl = sc->periodic[axis] || !scene_has_walls(sc) ? 0 : layers;
+        const double len = (sc->domain.hi[axis] + wl * sc->spacing) -
+                           (sc->domain.lo[axis] - wl * sc->spacing);
         const double nl = fmax(1.0, floor(len * CELLS_REACH / support));
         if ((double)ranks * CELLS_REACH > nl)
             return scene_fail_key(sc, "decomposition.axis", err,
