@@ -41,6 +41,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
+#include <time.h>
 #include <unistd.h>
 
 #ifdef _OPENMP
@@ -64,6 +65,7 @@
 #endif
 
 #define MAX_THREADS_LIST 16
+#define MAX_THREADS_LIST_T 1024 /* threads per run: the list's entries are bounded here */
 #define MAX_CONFIGS 3
 #define MIN_PARTICLES 100000
 #define DEFAULT_SPACING 0.0085
@@ -525,7 +527,29 @@ typedef struct run_result {
     double foreign;            /* share of the machine's cores busy with other work */
     double heap_pp;            /* heap bytes per particle after the warm-up (the first run) */
     uint64_t hash;
+    /* CPU time of the timed steps, which descheduling by other processes does not inflate:
+     * the whole process's, and thread 0's against the mean of the others' (with
+     * OMP_WAIT_POLICY=passive a waiting thread sleeps, so their difference is the work
+     * thread 0 did alone: the serial part) */
+    double cpu, cpu_t0, cpu_rest;
 } run_result;
+
+/* CPU seconds of each thread of the team so far, by thread number (t[] has threads slots). */
+static void thread_cpu_seconds(int threads, double *t)
+{
+    for (int k = 0; k < threads; k++)
+        t[k] = NAN;
+#pragma omp parallel num_threads(threads)
+    {
+        int k = 0;
+#ifdef _OPENMP
+        k = omp_get_thread_num();
+#endif
+        struct timespec ts;
+        if (k < threads && clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) == 0)
+            t[k] = (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+    }
+}
 
 static int timed_run(const bench_opts *o, const bench_config *cfg, double spacing, int threads,
                      int count, pair_counts *pc0, pair_counts *pc1, run_result *res)
@@ -544,9 +568,10 @@ static int timed_run(const bench_opts *o, const bench_config *cfg, double spacin
     res->heap_pp = (heap_bytes() - heap0) / (double)sph_sim_particle_count(sim);
     if (ok && count)
         ok = count_pairs(sim, pc0);
-    double t0[SIM_T_COUNT], t1[SIM_T_COUNT];
+    double t0[SIM_T_COUNT], t1[SIM_T_COUNT], tc0[MAX_THREADS_LIST_T], tc1[MAX_THREADS_LIST_T];
     if (ok) {
         sph_sim_stage_times(sim, t0, NULL, SIM_T_COUNT);
+        thread_cpu_seconds(threads, tc0);
         const double b0 = machine_busy_seconds(), c0 = own_cpu_seconds();
         double w0 = now_seconds();
         for (long s = 0; s < o->steps && ok; s++)
@@ -557,6 +582,13 @@ static int timed_run(const bench_opts *o, const bench_config *cfg, double spacin
             }
         res->wall = now_seconds() - w0;
         const double b1 = machine_busy_seconds(), c1 = own_cpu_seconds();
+        thread_cpu_seconds(threads, tc1);
+        res->cpu = c1 - c0;
+        res->cpu_t0 = tc1[0] - tc0[0];
+        double rest = 0.0;
+        for (int k = 1; k < threads; k++)
+            rest += tc1[k] - tc0[k];
+        res->cpu_rest = threads > 1 ? rest / (threads - 1) : NAN;
         sph_sim_stage_times(sim, t1, NULL, SIM_T_COUNT);
         const long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
         res->foreign = ((b1 - b0) - (c1 - c0)) / (res->wall * (double)(ncpu > 0 ? ncpu : 1));
@@ -753,7 +785,8 @@ int main(int argc, char **argv)
                  "force_gflops_per_core,density_peak_fraction,force_peak_fraction,"
                  "cycles_per_density_pair,cycles_per_force_pair,density_flops_per_byte,"
                  "force_flops_per_byte,heap_bytes_per_particle,peak_gflops_baseline,"
-                 "force_baseline_fraction\n");
+                 "force_baseline_fraction,cpu_s,particle_steps_per_cpu_s,cpu_thread0_s,"
+                 "cpu_other_threads_s,serial_fraction_cpu\n");
 
     int all_ok = 1, failed = 0;
     for (int ci = 0; ci < o.ntimed && !failed; ci++) {
@@ -913,11 +946,20 @@ int main(int argc, char **argv)
                 const double fr_r = forc * rps * (double)o.steps / rr->stage[SIM_T_FORCES] / T;
                 const double gd = fl_dens * dr_r * 1e-9, gf = fl_force * fr_r * 1e-9;
                 fprintf(csv, ",%s,%d,%.4f,%.4f,%.4f,%.4f,%d,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,"
-                             "%.6g,%.1f,%.4f,%.6g\n",
+                             "%.6g,%.1f,%.4f,%.6g",
                         scheme, dim, clock_ghz, ghz_info, peak, triad, fl_dens, fl_force,
                         fl_dens ? gd : 0.0, gf, fl_dens ? gd / peak : 0.0, gf / peak,
                         fl_dens ? clock_ghz * 1e9 / dr_r : 0.0, clock_ghz * 1e9 / fr_r, ai_d,
                         ai_f, rr->heap_pp, peak_base, gf / peak_base);
+                /* Amdahl from CPU time: thread 0 = s + p / T, each other thread p / T */
+                fprintf(csv, ",%.6f,%.6g,%.6f,", rr->cpu, (double)N * (double)o.steps / rr->cpu,
+                        rr->cpu_t0);
+                if (T > 1) {
+                    const double sp = rr->cpu_t0 - rr->cpu_rest, pp = T * rr->cpu_rest;
+                    fprintf(csv, "%.6f,%.6g", rr->cpu_rest, sp / (sp + pp));
+                } else
+                    fputc(',', csv);
+                fputc('\n', csv);
             }
         free(res);
     }
@@ -933,7 +975,7 @@ int main(int argc, char **argv)
             fputc(',', csv);
         fprintf(csv, ",,,%zu,,,", bytes[c]);
         csv_text(csv, model);
-        fprintf(csv, ",%ld,%s,%d,%.4f,%.4f,%.4f,%.4f,,,,,,,,,,,,%.4f,\n", nproc, scheme, dim,
+        fprintf(csv, ",%ld,%s,%d,%.4f,%.4f,%.4f,%.4f,,,,,,,,,,,,%.4f,,,,,,\n", nproc, scheme, dim,
                 clock_ghz, ghz_info, peak, triad, peak_base);
     }
     fclose(csv);

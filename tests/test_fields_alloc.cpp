@@ -1,0 +1,133 @@
+// The field registry's storage across the huge-page threshold (particles/fields.c): arrays
+// stay zero-filled where new, keep their contents when they grow from small (64-byte
+// aligned) to large (2 MiB aligned, advised for transparent huge pages) allocations, and a
+// permutation moves every field's elements exactly as a plain gather does, for any thread
+// count.
+#include <gtest/gtest.h>
+
+#include <omp.h>
+
+#include <cstdint>
+#include <cstring>
+#include <numeric>
+#include <random>
+#include <vector>
+
+#include "particles/fields.h"
+
+namespace {
+
+// A value per (field, particle, component) that no other triple shares.
+double tag(int field, size_t i, int q) { return (double)field * 1e9 + (double)i * 8.0 + q; }
+
+struct Registry {
+    fields_registry r;
+    int vec, sca, byte, ids;
+    Registry()
+    {
+        fields_init(&r);
+        vec = fields_add(&r, "vec", "m", FIELD_F64, 3, FIELD_SORT);
+        sca = fields_add(&r, "sca", "1", FIELD_F64, 1, FIELD_SORT);
+        byte = fields_add(&r, "byte", "1", FIELD_U8, 1, FIELD_SORT);
+        ids = fields_add(&r, "ids", "1", FIELD_I64, 1, FIELD_SORT);
+    }
+    ~Registry() { fields_free(&r); }
+    void fill(size_t from, size_t to)
+    {
+        double *v = (double *)r.f[vec].data, *s = (double *)r.f[sca].data;
+        uint8_t *b = (uint8_t *)r.f[byte].data;
+        int64_t *id = (int64_t *)r.f[ids].data;
+        for (size_t i = from; i < to; i++) {
+            for (int q = 0; q < 3; q++)
+                v[3 * i + q] = tag(vec, i, q);
+            s[i] = tag(sca, i, 0);
+            b[i] = (uint8_t)(i * 7u);
+            id[i] = (int64_t)(i * 3 + 1);
+        }
+    }
+    // Element i holds the tags of particle src[i].
+    void expect(const std::vector<size_t> &src, size_t n) const
+    {
+        const double *v = (const double *)r.f[vec].data, *s = (const double *)r.f[sca].data;
+        const uint8_t *b = (const uint8_t *)r.f[byte].data;
+        const int64_t *id = (const int64_t *)r.f[ids].data;
+        for (size_t i = 0; i < n; i++) {
+            const size_t j = src[i];
+            for (int q = 0; q < 3; q++)
+                ASSERT_EQ(v[3 * i + q], tag(vec, j, q)) << i;
+            ASSERT_EQ(s[i], tag(sca, j, 0)) << i;
+            ASSERT_EQ(b[i], (uint8_t)(j * 7u)) << i;
+            ASSERT_EQ(id[i], (int64_t)(j * 3 + 1)) << i;
+        }
+    }
+};
+
+std::vector<size_t> identity(size_t n)
+{
+    std::vector<size_t> v(n);
+    std::iota(v.begin(), v.end(), size_t{0});
+    return v;
+}
+
+TEST(FieldsAlloc, GrowthAcrossTheHugePageThresholdKeepsContentsAndZeroes)
+{
+    Registry g;
+    const size_t small = 1000;
+    ASSERT_TRUE(fields_resize(&g.r, small));
+    g.fill(0, small);
+    // 400 000 particles: 9.6 MB of vectors, 3.2 MB of scalars, 0.4 MB of bytes (both sides
+    // of the 4 MiB threshold)
+    const size_t big = 400000;
+    ASSERT_TRUE(fields_resize(&g.r, big));
+    g.expect(identity(small), small);
+    for (int k = 0; k < g.r.count; k++) {
+        const fields_desc *d = &g.r.f[k];
+        const size_t bytes = g.r.cap * fields_elem_bytes(d);
+        EXPECT_EQ((uintptr_t)d->data % 64, 0u) << d->name;
+#ifdef __linux__
+        if (bytes >= ((size_t)4 << 20)) // the invariant of fields.h for large arrays
+            EXPECT_EQ((uintptr_t)d->data % ((size_t)2 << 20), 0u) << d->name;
+#endif
+        const unsigned char *p = (const unsigned char *)d->data;
+        const size_t eb = fields_elem_bytes(d);
+        for (size_t b = small * eb; b < big * eb; b++)
+            ASSERT_EQ(p[b], 0) << d->name << " byte " << b;
+        (void)bytes;
+    }
+    // new fields registered at the large capacity are zero too, and the scratch is large
+    // enough for the widest
+    const int late = fields_add(&g.r, "late", "1", FIELD_F64, 9, FIELD_SORT);
+    ASSERT_GE(late, 0);
+    const double *l = (const double *)g.r.f[late].data;
+    for (size_t i = 0; i < 9 * big; i++)
+        ASSERT_EQ(l[i], 0.0);
+    EXPECT_GE(g.r.scratch_bytes, g.r.cap * 9 * sizeof(double));
+}
+
+TEST(FieldsAlloc, PermuteOfLargeArraysIsTheGatherForAnyThreadCount)
+{
+    const size_t n = 300000;
+    std::mt19937_64 rng(12345);
+    std::vector<uint32_t> perm(n);
+    std::iota(perm.begin(), perm.end(), 0u);
+    std::shuffle(perm.begin(), perm.end(), rng);
+    const int saved = omp_get_max_threads();
+    for (int threads : {1, 2, 3}) {
+        omp_set_num_threads(threads);
+        Registry g;
+        ASSERT_TRUE(fields_resize(&g.r, n));
+        g.fill(0, n);
+        fields_permute(&g.r, perm.data(), FIELD_SORT);
+        std::vector<size_t> src(perm.begin(), perm.end());
+        g.expect(src, n);
+        // and once more: the composition of the two gathers
+        fields_permute(&g.r, perm.data(), FIELD_SORT);
+        std::vector<size_t> twice(n);
+        for (size_t i = 0; i < n; i++)
+            twice[i] = src[perm[i]];
+        g.expect(twice, n);
+    }
+    omp_set_num_threads(saved);
+}
+
+} // namespace
