@@ -744,6 +744,18 @@ int main(int argc, char **argv)
     const double peak = hw_fma_peak_gflops(300, &sink_fma);
     const double peak_base = hw_fma_peak_gflops_baseline(300, &sink_fma);
     const double triad = hw_triad_gbs(1L << 23, 30, &sink_triad);
+    /* The clock with every thread of each count measuring at once (the lowest of the
+     * team): a lower figure at T threads than at 1 is a per-core loss no code change can
+     * remove (turbo shared by the busy cores). */
+    double clock_team[MAX_THREADS_LIST];
+    for (int ti = 0; ti < o.nthreads; ti++) {
+        const int T = o.threads[ti];
+        double lo = INFINITY;
+#pragma omp parallel num_threads(T) reduction(min : lo)
+        lo = hw_clock_ghz_measured(300);
+        clock_team[ti] = lo;
+        printf("clock    : %.3f GHz, the lowest of %d threads measuring at once\n", lo, T);
+    }
     printf("core     : clock %.3f GHz measured (dependent integer adds), %.3f GHz in "
            "/proc/cpuinfo; peak %.2f GFLOP/s (multiply-add, one thread, -march=native), "
            "%.2f GFLOP/s with the library's flags; triad %.2f GB/s (one thread, 3 x 64 MiB)%s\n",
@@ -786,7 +798,7 @@ int main(int argc, char **argv)
                  "cycles_per_density_pair,cycles_per_force_pair,density_flops_per_byte,"
                  "force_flops_per_byte,heap_bytes_per_particle,peak_gflops_baseline,"
                  "force_baseline_fraction,cpu_s,particle_steps_per_cpu_s,cpu_thread0_s,"
-                 "cpu_other_threads_s,serial_fraction_cpu\n");
+                 "cpu_other_threads_s,serial_fraction_cpu,clock_ghz_team\n");
 
     int all_ok = 1, failed = 0;
     for (int ci = 0; ci < o.ntimed && !failed; ci++) {
@@ -959,7 +971,7 @@ int main(int argc, char **argv)
                     fprintf(csv, "%.6f,%.6g", rr->cpu_rest, sp / (sp + pp));
                 } else
                     fputc(',', csv);
-                fputc('\n', csv);
+                fprintf(csv, ",%.4f\n", clock_team[ti]);
             }
         free(res);
     }
@@ -975,7 +987,7 @@ int main(int argc, char **argv)
             fputc(',', csv);
         fprintf(csv, ",,,%zu,,,", bytes[c]);
         csv_text(csv, model);
-        fprintf(csv, ",%ld,%s,%d,%.4f,%.4f,%.4f,%.4f,,,,,,,,,,,,%.4f,,,,,,\n", nproc, scheme, dim,
+        fprintf(csv, ",%ld,%s,%d,%.4f,%.4f,%.4f,%.4f,,,,,,,,,,,,%.4f,,,,,,,\n", nproc, scheme, dim,
                 clock_ghz, ghz_info, peak, triad, peak_base);
     }
     fclose(csv);
