@@ -11,6 +11,7 @@
 #include <cstring>
 #include <numeric>
 #include <random>
+#include <set>
 #include <vector>
 
 #include "particles/fields.h"
@@ -61,6 +62,9 @@ struct Registry {
         }
     }
 };
+
+// three reversals: element i holds particle n - 1 - i
+size_t round_trip(size_t i, size_t n) { return n - 1 - i; }
 
 std::vector<size_t> identity(size_t n)
 {
@@ -128,6 +132,37 @@ TEST(FieldsAlloc, PermuteOfLargeArraysIsTheGatherForAnyThreadCount)
         g.expect(twice, n);
     }
     omp_set_num_threads(saved);
+}
+
+// The widest fields trade arrays with the scratch instead of copying back: every array
+// stays a separate allocation (no two fields, nor a field and the scratch, share one), the
+// scratch still holds cap x the widest element, and the narrower fields keep theirs.
+TEST(FieldsAlloc, PermuteKeepsEveryArrayDistinct)
+{
+    const size_t n = 5000;
+    Registry g;
+    ASSERT_TRUE(fields_resize(&g.r, n));
+    g.fill(0, n);
+    std::vector<uint32_t> perm(n);
+    for (size_t i = 0; i < n; i++)
+        perm[i] = (uint32_t)(n - 1 - i);
+    void *narrow_before = g.r.f[g.sca].data;
+    for (int round = 0; round < 3; round++) {
+        fields_permute(&g.r, perm.data(), FIELD_SORT);
+        std::set<const void *> arrays;
+        for (int k = 0; k < g.r.count; k++)
+            arrays.insert(g.r.f[k].data);
+        arrays.insert(g.r.scratch);
+        EXPECT_EQ(arrays.size(), (size_t)g.r.count + 1);
+        EXPECT_EQ(g.r.scratch_bytes, g.r.cap * 3 * sizeof(double));
+        // the scratch is writable over its whole size (what the integrators use it for)
+        std::memset(g.r.scratch, 0xab, g.r.scratch_bytes);
+    }
+    EXPECT_EQ(g.r.f[g.sca].data, narrow_before);
+    std::vector<size_t> src(n);
+    for (size_t i = 0; i < n; i++)
+        src[i] = (round_trip(i, n));
+    g.expect(src, n);
 }
 
 } // namespace

@@ -178,9 +178,16 @@ void fields_permute(fields_registry *r, const uint32_t *perm, unsigned mask)
             for (size_t i = 0; i < n; i++)
                 memcpy(dst + i * eb, src + (size_t)perm[i] * eb, eb);
         }
-        /* Copied back rather than swapped: the scratch buffer is sized for the largest
-         * element, not per field, and a field's array must stay its own allocation. The
-         * copy runs in blocks across the threads (a serial one leaves the others idle). */
+        /* A field whose array is exactly the scratch's size (the widest elements: the
+         * position, velocity and other vectors) trades arrays with it: no copy back, and
+         * both stay separate allocations of cap x the widest element. Narrower fields are
+         * copied back in blocks across the threads (a serial copy leaves the others
+         * idle). */
+        if (r->cap * eb == r->scratch_bytes) {
+            d->data = r->scratch;
+            r->scratch = src;
+            continue;
+        }
         const size_t bytes = n * eb, blk = (size_t)1 << 16, nblk = (bytes + blk - 1) / blk;
 #pragma omp parallel for schedule(static) if(n >= SPH_PAR_MIN)
         for (size_t q = 0; q < nblk; q++) {

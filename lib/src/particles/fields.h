@@ -98,7 +98,9 @@ void fields_move_range(fields_registry *r, size_t from, size_t to, size_t n);
 /* Keeps the particles with keep[i] != 0, in order; n becomes their count. */
 void fields_compact(fields_registry *r, const unsigned char *keep);
 
-/* out[i] = in[perm[i]] for every field carrying all of `mask` flags. perm has r->n entries. */
+/* out[i] = in[perm[i]] for every field carrying all of `mask` flags. perm has r->n entries.
+ * A field as wide as the scratch trades arrays with it: pointers to field data (and to the
+ * scratch) taken before a permutation are stale after it; fetch them with fields_data. */
 void fields_permute(fields_registry *r, const uint32_t *perm, unsigned mask);
 
 #ifdef __cplusplus
