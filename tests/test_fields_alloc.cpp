@@ -1,8 +1,7 @@
-// The field registry's storage across the huge-page threshold (particles/fields.c): arrays
-// stay zero-filled where new, keep their contents when they grow from small (64-byte
-// aligned) to large (2 MiB aligned, advised for transparent huge pages) allocations, and a
-// permutation moves every field's elements exactly as a plain gather does, for any thread
-// count.
+// The field registry's storage (particles/fields.c): arrays stay zero-filled where new and
+// 64-byte aligned, keep their contents when they grow from small to large (megabytes)
+// allocations, and a permutation moves every field's elements exactly as a plain gather
+// does, for any thread count, with every array its own allocation.
 #include <gtest/gtest.h>
 
 #include <omp.h>
@@ -73,30 +72,23 @@ std::vector<size_t> identity(size_t n)
     return v;
 }
 
-TEST(FieldsAlloc, GrowthAcrossTheHugePageThresholdKeepsContentsAndZeroes)
+TEST(FieldsAlloc, GrowthToLargeArraysKeepsContentsAndZeroes)
 {
     Registry g;
     const size_t small = 1000;
     ASSERT_TRUE(fields_resize(&g.r, small));
     g.fill(0, small);
-    // 400 000 particles: 9.6 MB of vectors, 3.2 MB of scalars, 0.4 MB of bytes (both sides
-    // of the 4 MiB threshold)
+    // 400 000 particles: 9.6 MB of vectors, 3.2 MB of scalars, 0.4 MB of bytes
     const size_t big = 400000;
     ASSERT_TRUE(fields_resize(&g.r, big));
     g.expect(identity(small), small);
     for (int k = 0; k < g.r.count; k++) {
         const fields_desc *d = &g.r.f[k];
-        const size_t bytes = g.r.cap * fields_elem_bytes(d);
         EXPECT_EQ((uintptr_t)d->data % 64, 0u) << d->name;
-#ifdef __linux__
-        if (bytes >= ((size_t)4 << 20)) // the invariant of fields.h for large arrays
-            EXPECT_EQ((uintptr_t)d->data % ((size_t)2 << 20), 0u) << d->name;
-#endif
         const unsigned char *p = (const unsigned char *)d->data;
         const size_t eb = fields_elem_bytes(d);
         for (size_t b = small * eb; b < big * eb; b++)
             ASSERT_EQ(p[b], 0) << d->name << " byte " << b;
-        (void)bytes;
     }
     // new fields registered at the large capacity are zero too, and the scratch is large
     // enough for the widest

@@ -1,35 +1,7 @@
 /* fields: see fields.h. */
 #include "particles/fields.h"
 
-#include <stdlib.h>
 #include <string.h>
-
-#ifdef __linux__
-#include <sys/mman.h>
-#endif
-
-/* A field array, zeroed. Arrays of FIELDS_HUGE_MIN bytes and more are aligned to the 2 MiB
- * of a transparent huge page and advised to use them (Linux, where the kernel's policy is
- * "madvise", the usual default, gives none otherwise): a pair pass reads the fields of
- * every candidate in the 5 cell layers around a cell, which at 1e6 particles and more is
- * thousands of 4 KiB pages, more than the TLB holds. The bytes are the same either way. */
-#define FIELDS_HUGE_PAGE ((size_t)2 << 20)
-#define FIELDS_HUGE_MIN ((size_t)4 << 20)
-static void *fields_alloc(size_t bytes)
-{
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    if (bytes >= FIELDS_HUGE_MIN && bytes <= SIZE_MAX - FIELDS_HUGE_PAGE) {
-        const size_t rounded = (bytes + FIELDS_HUGE_PAGE - 1) / FIELDS_HUGE_PAGE * FIELDS_HUGE_PAGE;
-        void *p = aligned_alloc(FIELDS_HUGE_PAGE, rounded);
-        if (!p)
-            return NULL;
-        (void)madvise(p, rounded, MADV_HUGEPAGE); /* advice only: a refusal changes nothing */
-        memset(p, 0, rounded);
-        return p;
-    }
-#endif
-    return aligned_calloc(bytes);
-}
 
 size_t fields_type_size(fields_type t)
 {
@@ -77,11 +49,11 @@ int fields_add(fields_registry *r, const char *name, const char *unit, fields_ty
     size_t cap = r->cap ? r->cap : 1, bytes;
     if (!size_mul(cap, fields_elem_bytes(d), &bytes))
         return -1;
-    d->data = fields_alloc(bytes);
+    d->data = aligned_calloc(bytes);
     if (!d->data)
         return -1;
     if (bytes > r->scratch_bytes) {
-        void *s = fields_alloc(bytes);
+        void *s = aligned_calloc(bytes);
         if (!s) {
             aligned_free(d->data);
             return -1;
@@ -110,14 +82,14 @@ int fields_reserve(fields_registry *r, size_t need)
         size_t bytes;
         if (!size_mul(cap, fields_elem_bytes(&r->f[i]), &bytes))
             goto fail;
-        nd[i] = fields_alloc(bytes);
+        nd[i] = aligned_calloc(bytes);
         if (!nd[i])
             goto fail;
         memcpy(nd[i], r->f[i].data, r->n * fields_elem_bytes(&r->f[i]));
         if (bytes > maxbytes)
             maxbytes = bytes;
     }
-    void *scratch = maxbytes ? fields_alloc(maxbytes) : NULL;
+    void *scratch = maxbytes ? aligned_calloc(maxbytes) : NULL;
     if (maxbytes && !scratch)
         goto fail;
     for (int i = 0; i < r->count; i++) {

@@ -2,9 +2,7 @@
  *
  * Invariants:
  * - One contiguous, 64-byte aligned array per field; element i of a field with c components
- *   occupies [i*c, i*c + c). Arrays of 4 MiB and more (and the permutation scratch) are
- *   2 MiB aligned and advised for transparent huge pages on Linux: storage only, the
- *   bytes are the same.
+ *   occupies [i*c, i*c + c).
  * - Every operation that touches "all fields" (reorder, grow, append, snapshot write, restart
  *   read) iterates this registry; there is no other list of arrays.
  * - A field exists only if registered (the scene's model asked for it).
