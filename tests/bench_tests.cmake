@@ -13,3 +13,8 @@ add_test(NAME bench.peer_pysph_taylor_green_metrics
   COMMAND ${SPH_BENCH_PYTHON3} ${PROJECT_SOURCE_DIR}/bench/peer_pysph/test_peer_taylor_green.py)
 set_tests_properties(bench.accuracy_vs_speed_harness bench.peer_pysph_taylor_green_metrics
   PROPERTIES TIMEOUT 120 LABELS bench)
+# The surge-front measures of bench/validation/dam_break_front.py on particle blocks and
+# wedges whose front is known.
+add_test(NAME bench.dam_break_front_measures
+  COMMAND ${SPH_BENCH_PYTHON3} ${PROJECT_SOURCE_DIR}/bench/validation/test_dam_break_front.py)
+set_tests_properties(bench.dam_break_front_measures PROPERTIES TIMEOUT 120 LABELS bench)

@@ -8,9 +8,18 @@ more resolutions, reads the snapshots and compares with the reference tables in 
   front   Z = x_front / a against T = t sqrt(2 g / a)      (Table 2, points with T <= 3)
   height  H = h_back / (2 a) against tau = t sqrt(g / a)   (Table 6, points with tau <= 3)
 
-Definitions (s = the resolution's spacing; particle centres sit at (i + 1/2) s, so both
-definitions give exactly 1 on the initial column):
-  x_front = max x over fluid particles with y < s (the floor layer)      + s/2
+Definitions (s = the resolution's spacing, R the run's kernel support; particle centres sit
+at (i + 1/2) s, so every definition gives 1 on the initial column, the fraction within
+0.006 s):
+  x_front, three ways (--front picks the one of the target rows; all are written):
+    fraction    where phi(x) = sum_j V_j W(|(x, 0) - x_j|) (Wendland C2 of support R,
+                V_j = m_j / rho_j, the fluid mirrored in the floor and the back wall) first
+                falls below 1/2 going out from the back wall: the leading edge of the
+                water on the floor (the default)
+    neighbours  max x over floor-layer particles (y < s) with >= 6 fluid neighbours
+                within R, + s/2
+    max         max x over fluid particles with y < s (the floor layer) + s/2 (the
+                definition of the earlier results)
   h_back  = max y over particles with x < s (the layer at the back wall) + s/2
 Error: RMS over the reference points of (simulated - measured), the simulated curve linearly
 interpolated at the measured times. The observed order is the least-squares slope of
@@ -24,9 +33,10 @@ the spacing (the scene's 1e-4 at a/40, so the sound CFL number stays 0.35),
 run.end_time = tau 3 (0.229 s) plus one interval, output.interval = end / 46.
 
 Writes to --out:
-  dam_break_front_curves.csv   N, spacing, t, T, Z, tau, H per snapshot and resolution
+  dam_break_front_curves.csv   N, spacing, t, T, Z (max), tau, H, Z_neighbours, Z_fraction
   dam_break_front_errors.csv   per resolution: particles, steps, wall seconds, RMS errors
-  dam_break_front.png          simulated and measured Z(T) and H(tau)
+  dam_break_front.png          simulated and measured Z(T) (both panels) and H(tau), and
+                               the errors against the finest run per definition
   runs/a_N/                    the program's outputs
 Prints the metrics last.
 
@@ -36,9 +46,11 @@ Wall particles (dataset /particles/boundary = 1) are left out of both.
 Z = x/a against T = t sqrt(g/a), height H = h/a against tau = t sqrt(g/a), their n^2 = 1
 reference files). In general T = n t sqrt(g/a), H = h / (n^2 a).
 
-usage: dam_break_front.py --sph PATH [--scene FILE] [--n2 2|1] [--out DIR] [--resolutions 20,40,80,160 | --spacing [S]]
+usage: dam_break_front.py --sph PATH [--scene FILE] [--n2 2|1] [--out DIR]
+                          [--resolutions 20,40,80,160 | --spacing [S]]
                           [--threads 2] [--variant NAME] [--set KEY=VALUE ...] [--keep]
                           [--reuse | --curves CSV] [--name STEM]
+                          [--front fraction|neighbours|max]
 
 --variant NAME applies a named set of scheme choices (VARIANTS: default, antuono, sun2017,
 sun2017-local, antuono+sun2017, antuono+sun2017-local) before any --set. --reuse runs
@@ -49,7 +61,13 @@ run (the last resolution): e_k = RMS over T in [0, 3] of Z_k - Z_finest for ever
 run, the order the least-squares slope of ln e_k against ln spacing. Writes
 STEM_summary.csv (case,metric,value,target,pass) with the rows
 dam_break_2d,front_self_convergence_order (target >= 1, three resolutions or more) and
-dam_break_2d,front_rms_finest (the finest run against the experiment, target <= 0.10).
+dam_break_2d,front_rms_finest (the finest run against the experiment, target <= 0.10),
+both for the --front definition (row front_definition), then for every definition D
+front_D_self_convergence_order, front_D_error_vs_finest_aN, front_D_rms_finest,
+front_D_bias_finest (mean of simulated - measured), front_D_time_shift_T and
+front_D_rms_finest_shifted (the shift T0, |T0| <= 0.5, that minimises the RMS when the
+simulated curve is moved later by T0, Z_sim(T - T0), and that RMS: information only, the
+target rows are unshifted).
 """
 import argparse
 import csv
@@ -117,6 +135,87 @@ def read_ref(path):
     return np.array([[float(v) for v in row[:2]] for row in r if row])
 
 
+# The surge front, three ways (docs in the module docstring and bench/validation/README.md).
+# x: fluid positions (n x 2), s: the spacing, R: the kernel support radius, V: particle
+# volumes m/rho (or s^2 each). Each returns the front's x in metres (nan without one).
+FRONT_DEFS = ("fraction", "neighbours", "max")
+FRONT_MIN_NEIGHBOURS = 6   # --front-min-neighbours
+FRACTION_LEVEL = 0.5       # the fluid fraction at the front
+
+
+def wendland_c2_2d(r, support):
+    """Wendland C2 in 2D with support radius R: 7/(pi R^2) (1 - r/R)^4 (1 + 4 r/R)."""
+    u = np.clip(r / support, 0.0, 1.0)
+    return 7.0 / (math.pi * support * support) * (1.0 - u) ** 4 * (1.0 + 4.0 * u)
+
+
+def front_max(x, s):
+    """The farthest fluid particle of the floor layer (y < s), plus s/2."""
+    floor = x[:, 1] < s
+    return x[floor, 0].max() + 0.5 * s if floor.any() else float("nan")
+
+
+def front_neighbours(x, s, support, min_neighbours=None):
+    """The farthest floor-layer particle (y < s) with at least min_neighbours other fluid
+    particles within the kernel support, plus s/2: an isolated particle or a one-particle
+    chain shot ahead of the surge is not the front."""
+    from scipy.spatial import cKDTree
+    k = FRONT_MIN_NEIGHBOURS if min_neighbours is None else min_neighbours
+    floor = np.nonzero(x[:, 1] < s)[0]
+    if not len(floor):
+        return float("nan")
+    tree = cKDTree(x)
+    counts = np.array([len(v) - 1 for v in tree.query_ball_point(x[floor], support)])
+    ok = floor[counts >= k]
+    return x[ok, 0].max() + 0.5 * s if len(ok) else float("nan")
+
+
+def floor_fraction(x, vol, support, xg):
+    """phi(x_g) = sum_j V_j W(|(x_g, 0) - x_j|) over the fluid and its images in the floor
+    (y = 0) and the back wall (x = 0): 1 on the floor under water deeper than the support,
+    1/2 where a straight free surface meets it, 0 on dry floor."""
+    near = x[:, 1] < support
+    px, py, pv = x[near, 0], x[near, 1], vol[near]
+    phi = np.zeros(len(xg))
+    step = xg[1] - xg[0]
+    for sx in (px, -px):                     # the fluid and its back-wall image
+        lo = np.searchsorted(xg, sx - support)
+        width = int(math.ceil(2 * support / step)) + 2
+        idx = lo[:, None] + np.arange(width)[None, :]
+        idx = np.minimum(idx, len(xg) - 1)
+        r = np.hypot(xg[idx] - sx[:, None], py[:, None])
+        w = np.where(r < support, wendland_c2_2d(r, support), 0.0) * pv[:, None]
+        w[lo[:, None] + np.arange(width)[None, :] >= len(xg)] = 0.0
+        np.add.at(phi, idx, 2.0 * w)         # x 2: the floor image is as far as the particle
+    return phi
+
+
+def front_fraction(x, s, support, vol=None, level=None):
+    """Where the kernel-interpolated fluid fraction on the floor first falls below 1/2,
+    scanning from the back wall (linear between grid points s/8 apart): the leading edge of
+    the water that touches the floor, as a photograph shows it; detached drops ahead of it
+    do not count."""
+    lev = FRACTION_LEVEL if level is None else level
+    if vol is None:
+        vol = np.full(len(x), s * s)
+    if not len(x):
+        return float("nan")
+    step = s / 8.0
+    xg = np.arange(0.0, x[:, 0].max() + 2 * support + step, step)
+    phi = floor_fraction(x, vol, support, xg)
+    below = np.nonzero(phi < lev)[0]
+    if not len(below) or below[0] == 0:
+        return float("nan")
+    i = below[0]
+    f0, f1 = phi[i - 1], phi[i]
+    return xg[i - 1] + step * (f0 - lev) / (f0 - f1)
+
+
+def front_all(x, s, support, vol=None):
+    return {"max": front_max(x, s), "neighbours": front_neighbours(x, s, support),
+            "fraction": front_fraction(x, s, support, vol)}
+
+
 def run_one(sph, n, spacing, outdir, sets, threads, scene=SCENE, reuse=False):
     """Runs the scene at spacing (or, with reuse, reads the snapshots a run left in outdir,
     however far it got); returns (wall seconds, steps, particles, curves)."""
@@ -133,7 +232,7 @@ def run_one(sph, n, spacing, outdir, sets, threads, scene=SCENE, reuse=False):
                "--set", "integrator.dt=%.17g" % dt,
                "--set", "run.end_time=%.17g" % end,
                "--set", "output.interval=%.17g" % interval,
-               "--set", "output.fields=[position,id]"]
+               "--set", "output.fields=[position,id,density,mass]"]
         if N2 != 2:
             cmd += ["--set", "fluid.blocks.0.hi=[%.17g, %.17g]" % (A, N2 * A)]
         for s in sets:
@@ -154,16 +253,21 @@ def run_one(sph, n, spacing, outdir, sets, threads, scene=SCENE, reuse=False):
         with h:
             t = float(h.attrs["time"])
             steps = max(steps, int(h.attrs["step"]))
-            x = h["particles/position"][:]
-            if "boundary" in h["particles"]:
-                x = x[h["particles/boundary"][:] == 0]
+            support = float(h.attrs["kernel_support"])
+            pg = h["particles"]
+            x = pg["position"][:]
+            vol = pg["mass"][:] / pg["density"][:] if "mass" in pg and "density" in pg else None
+            if "boundary" in pg:
+                fluid = pg["boundary"][:] == 0
+                x = x[fluid]
+                vol = vol[fluid] if vol is not None else None
         particles = len(x)
-        floor = x[:, 1] < spacing
         back = x[:, 0] < spacing
-        xf = x[floor, 0].max() + 0.5 * spacing if floor.any() else float("nan")
+        fr = front_all(x, spacing, support, vol)
         hb = x[back, 1].max() + 0.5 * spacing if back.any() else 0.0
-        rows.append((t, math.sqrt(N2) * t * math.sqrt(G / A), xf / A, t * math.sqrt(G / A),
-                     hb / (N2 * A)))
+        rows.append((t, math.sqrt(N2) * t * math.sqrt(G / A), fr["max"] / A,
+                     t * math.sqrt(G / A), hb / (N2 * A), fr["neighbours"] / A,
+                     fr["fraction"] / A))
     if not rows:
         sys.exit("no snapshot in %s" % outdir)
     rows.sort()
@@ -181,6 +285,43 @@ def rms_at(ref, sim_x, sim_y, xmax):
         print("warning: %d reference points beyond the simulated range" % (~ok).sum())
     d = np.interp(r[ok, 0], sim_x, sim_y) - r[ok, 1]
     return math.sqrt(np.mean(d ** 2)), int(ok.sum())
+
+
+COL = {"max": 2, "neighbours": 5, "fraction": 6}  # the curve column of each front's Z
+LABEL = {"max": "farthest floor particle", "neighbours": "farthest floor particle with "
+         ">= %d neighbours" % FRONT_MIN_NEIGHBOURS, "fraction": "floor fluid fraction 1/2"}
+
+
+def finite_curve(c, col):
+    ok = np.isfinite(c[:, col])
+    return c[ok, 1], c[ok, col]
+
+
+def self_convergence(results, col, t_cap):
+    """e_k = RMS over T in [0, t_max] of Z_k - Z_finest for each coarser run, and the
+    least-squares slope of ln e_k against ln spacing_k."""
+    tmax = min([t_cap] + [r["curves"][-1, 1] for r in results])
+    tg = np.linspace(0, tmax, 61)
+    zf = np.interp(tg, *finite_curve(results[-1]["curves"], col))
+    ek = [math.sqrt(np.mean((np.interp(tg, *finite_curve(r["curves"], col)) - zf) ** 2))
+          for r in results[:-1]]
+    sk = [r["spacing"] for r in results[:-1]]
+    order = float(np.polyfit(np.log(sk), np.log(ek), 1)[0]) if min(ek) > 0 else float("nan")
+    return order, ek, tmax
+
+
+def best_shift(ref, sim_t, sim_z, xmax):
+    """The time shift T0 (the simulated curve delayed by T0, |T0| <= 0.5) that minimises the
+    RMS against the experiment, on a grid of 0.005, and that RMS."""
+    best = (float("inf"), 0.0)
+    for t0 in np.arange(-0.5, 0.5 + 1e-9, 0.005):
+        tr = ref[:, 0] - t0
+        sel = (ref[:, 0] <= xmax) & (tr >= sim_t.min()) & (tr <= sim_t.max())
+        d = np.interp(ref[sel, 0] - t0, sim_t, sim_z) - ref[sel, 1]
+        e = math.sqrt(np.mean(d ** 2))
+        if e < best[0]:
+            best = (e, float(t0))
+    return best[1], best[0]
 
 
 def main():
@@ -209,9 +350,13 @@ def main():
                     help="stem of the output files (default %(default)s)")
     ap.add_argument("--n2", type=int, default=2, choices=(1, 2),
                     help="column height over width: 2 (Tables 2 and 6) or 1 (square column)")
+    ap.add_argument("--front", default="fraction", choices=FRONT_DEFS,
+                    help="the front of the target rows (default %(default)s; every "
+                    "definition's rows are written)")
     args = ap.parse_args()
     global N2
     N2 = args.n2
+    fsel = args.front
 
     if N2 == 2:
         front_ref = read_ref(find_ref("martin_moyce_1952_n2_2_front_table2.csv", args.refdata))
@@ -235,89 +380,135 @@ def main():
             sel = cv["N"] == n
             if not sel.any():
                 sys.exit("a/%g is not in %s" % (n, args.curves))
-            c = np.column_stack([cv[k][sel] for k in ("t", "T", "Z", "tau", "H")])
+            nan = np.full(sel.sum(), np.nan)
+            c = np.column_stack([cv[k][sel] if k in cv.dtype.names else nan
+                                 for k in ("t", "T", "Z", "tau", "H", "Z_neighbours",
+                                           "Z_fraction")])
+            if not np.isfinite(c[:, COL[fsel]]).any():
+                sys.exit("%s has no %s front (written before it existed): use --front max"
+                         % (args.curves, fsel))
             wall, steps, particles = float("nan"), 0, 0
         else:
             wall, steps, particles, c = run_one(args.sph, n, s, d, sets, args.threads,
                                                 args.scene, args.reuse)
-        ef, nf = rms_at(front_ref, c[:, 1], c[:, 2], T_FRONT_MAX)
+        frms = {}
+        for k, col in COL.items():
+            if np.isfinite(c[:, col]).any():
+                frms[k] = rms_at(front_ref, *finite_curve(c, col), T_FRONT_MAX)[0]
+            else:
+                frms[k] = float("nan")
+        ef, nf = rms_at(front_ref, *finite_curve(c, COL[fsel]), T_FRONT_MAX)
         eh, nh = rms_at(height_ref, c[:, 3], c[:, 4], TAU_HEIGHT_MAX)
         results.append(dict(n=n, spacing=s, particles=particles, steps=steps, wall=wall,
                             front_rms=ef, front_points=nf, height_rms=eh, height_points=nh,
-                            curves=c))
-        print("a/%g: %d particles, %d steps, %.1f s, front RMS %.4f, height RMS %.4f"
-              % (n, particles, steps, wall, ef, eh), flush=True)
+                            frms=frms, curves=c))
+        print("a/%g: %d particles, %d steps, %.1f s, front RMS %.4f (%s; max %.4f, "
+              "neighbours %.4f, fraction %.4f), height RMS %.4f"
+              % (n, particles, steps, wall, ef, fsel, frms["max"], frms["neighbours"],
+                 frms["fraction"], eh), flush=True)
         if not args.keep and not args.reuse and not args.curves:
             for f in snapshots(d):
                 os.remove(f)
 
     with open(out / (args.name + "_curves.csv"), "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["N", "spacing", "t", "T", "Z", "tau", "H"])
+        w.writerow(["N", "spacing", "t", "T", "Z", "tau", "H", "Z_neighbours", "Z_fraction"])
         for r in results:
             for row in r["curves"]:
                 w.writerow(["%g" % r["n"], "%.6g" % r["spacing"]] + ["%.6g" % v for v in row])
     with open(out / (args.name + "_errors.csv"), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["N", "spacing", "height_over_spacing", "particles", "steps", "wall_s",
-                    "front_rms_Z", "front_points", "height_rms_H", "height_points"])
+                    "front_rms_Z", "front_points", "height_rms_H", "height_points",
+                    "front_rms_Z_neighbours", "front_rms_Z_fraction"])
         for r in results:
             w.writerow(["%g" % r["n"], "%.6g" % r["spacing"], "%g" % (N2 * A / r["spacing"]),
-                        r["particles"], r["steps"], "%.2f" % r["wall"], "%.5f" % r["front_rms"],
-                        r["front_points"], "%.5f" % r["height_rms"], r["height_points"]])
+                        r["particles"], r["steps"], "%.2f" % r["wall"],
+                        "%.5f" % r["frms"]["max"], r["front_points"], "%.5f" % r["height_rms"],
+                        r["height_points"], "%.5f" % r["frms"]["neighbours"],
+                        "%.5f" % r["frms"]["fraction"]])
 
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.5))
+    conv = {}
+    if len(results) >= 3:
+        for k, col in COL.items():
+            if all(np.isfinite(r["curves"][:, col]).any() for r in results):
+                conv[k] = self_convergence(results, col, T_FRONT_MAX)
+
+    fig, axs = plt.subplots(2, 2, figsize=(11, 9))
+    (ax1, ax3), (ax2, ax4) = axs
+    tt = np.linspace(0, T_FRONT_MAX + 0.5, 50)
+    for ax, keys, title in ((ax1, ("fraction",), "front: floor fluid fraction 1/2"),
+                            (ax3, ("max", "neighbours"),
+                             "front: farthest floor particle (-), with >= %d neighbours (--)"
+                             % FRONT_MIN_NEIGHBOURS)):
+        for i, r in enumerate(results):
+            for k in keys:
+                lab = "a/%g %s (RMS %.3f)" % (r["n"], k, r["frms"][k])
+                ax.plot(*finite_curve(r["curves"], COL[k]), "-" if k != "neighbours" else "--",
+                        color="C%d" % i, label=lab)
+        ax.plot(tt, 1 + 2 * tt, ":", color="grey", label="Ritter, Z = 1 + 2T")
+        ax.plot(front_ref[:, 0], front_ref[:, 1], "ko",
+                label="Martin & Moyce" + (", Table 2" if N2 == 2 else ", n^2 = 1"))
+        ax.axvline(T_FRONT_MAX, color="grey", lw=0.5)
+        ax.set_xlim(0, T_FRONT_MAX + 0.5)
+        ax.set_ylim(0.9, 5)
+        ax.set_xlabel("T = t sqrt(2g/a)" if N2 == 2 else "T = t sqrt(g/a)")
+        ax.set_ylabel("Z = x/a")
+        ax.set_title(title, fontsize=9)
+        ax.legend(fontsize=7)
     for r in results:
         c = r["curves"]
-        lab = "SPH a/%g (front RMS %.3f)" % (r["n"], r["front_rms"])
-        ax1.plot(c[:, 1], c[:, 2], "-", label=lab)
         ax2.plot(c[:, 3], c[:, 4], "-", label="SPH a/%g (RMS %.3f)" % (r["n"], r["height_rms"]))
-    tt = np.linspace(0, T_FRONT_MAX + 0.5, 50)
-    ax1.plot(tt, 1 + 2 * tt, ":", color="grey", label="Ritter, Z = 1 + 2T")
-    ax1.plot(front_ref[:, 0], front_ref[:, 1], "ko",
-             label="Martin & Moyce" + (", Table 2" if N2 == 2 else ", n^2 = 1"))
-    ax1.axvline(T_FRONT_MAX, color="grey", lw=0.5)
-    ax1.set_xlim(0, T_FRONT_MAX + 0.5)
-    ax1.set_ylim(0.9, 5)
-    ax1.set_xlabel("T = t sqrt(2g/a)" if N2 == 2 else "T = t sqrt(g/a)")
-    ax1.set_ylabel("Z = x/a")
-    ax1.set_title("surge front, n^2 = %d" % N2)
-    ax1.legend(fontsize=8)
     ax2.plot(height_ref[:, 0], height_ref[:, 1], "ko",
              label="Martin & Moyce" + (", Table 6" if N2 == 2 else ", n^2 = 1"))
     ax2.axvline(TAU_HEIGHT_MAX, color="grey", lw=0.5)
     ax2.set_xlim(0, TAU_HEIGHT_MAX + 0.5)
     ax2.set_xlabel("tau = t sqrt(g/a)")
     ax2.set_ylabel("H = h/(2a)" if N2 == 2 else "H = h/a")
-    ax2.set_title("residual height at the back wall")
+    ax2.set_title("residual height at the back wall", fontsize=9)
     ax2.legend(fontsize=8)
+    if conv:
+        sk = np.array([r["spacing"] for r in results[:-1]]) / A
+        for k, (order, ek, tmax) in conv.items():
+            ax4.loglog(sk, ek, "o-", label="%s: order %.2f" % (k, order))
+        e0 = max(v[1][0] for v in conv.values())
+        ax4.loglog(sk, e0 * sk / sk[0], "k:", label="order 1")
+        ax4.set_xlabel("spacing / a")
+        ax4.set_ylabel("RMS of Z - Z(a/%g) on T in [0, %.3g]" % (results[-1]["n"], tmax))
+        ax4.set_title("front self-convergence against the finest run", fontsize=9)
+        ax4.legend(fontsize=8)
+    else:
+        ax4.axis("off")
     fig.tight_layout()
-    fig.savefig(out / (args.name + ".png"), dpi=120)
+    fig.savefig(out / (args.name + ".png"), dpi=110)
 
     print()
-    print("2D dam break, Martin & Moyce n^2 = %d (%s%s; particles = fluid particles)"
-          % (N2, Path(args.scene).name, ", variant " + args.variant if args.variant else ""))
-    print("%6s %10s %8s %9s %7s %8s %11s %11s" % ("N", "spacing", "H/dx", "particles",
-                                                   "steps", "wall_s", "front_RMS", "height_RMS"))
+    print("2D dam break, Martin & Moyce n^2 = %d (%s%s; particles = fluid particles; "
+          "front: %s)" % (N2, Path(args.scene).name,
+                          ", variant " + args.variant if args.variant else "", fsel))
+    print("%6s %10s %8s %9s %7s %8s %11s %11s %11s %11s" % (
+        "N", "spacing", "H/dx", "particles", "steps", "wall_s", "front_max", "front_nbrs",
+        "front_frac", "height_RMS"))
     for r in results:
-        print("%6g %10.5f %8.0f %9d %7d %8.1f %11.4f %11.4f"
+        print("%6g %10.5f %8.0f %9d %7d %8.1f %11.4f %11.4f %11.4f %11.4f"
               % (r["n"], r["spacing"], N2 * A / r["spacing"], r["particles"], r["steps"],
-                 r["wall"], r["front_rms"], r["height_rms"]))
+                 r["wall"], r["frms"]["max"], r["frms"]["neighbours"], r["frms"]["fraction"],
+                 r["height_rms"]))
     if len(results) >= 2:
         ls = np.log([r["spacing"] for r in results])
         le = np.log([r["front_rms"] for r in results])
         lh = np.log([r["height_rms"] for r in results])
         pairs = ", ".join("%.2f" % ((le[i + 1] - le[i]) / (ls[i + 1] - ls[i]))
                           for i in range(len(ls) - 1))
-        print("observed order of the front error (slope of log RMS vs log spacing): "
-              "%.2f (successive pairs: %s)" % (np.polyfit(ls, le, 1)[0], pairs))
+        print("observed order of the front error (%s; slope of log RMS vs log spacing): "
+              "%.2f (successive pairs: %s)" % (fsel, np.polyfit(ls, le, 1)[0], pairs))
         print("observed order of the height error: %.2f" % np.polyfit(ls, lh, 1)[0])
         print("(a positive order means the error falls as the spacing shrinks)")
         # Self-convergence: the experiment is not the converged solution of this model, so
         # the change between successive resolutions is printed too, on a common grid
         # T in [0, 3] (front) and tau in [0, 3] (height).
         tg = np.linspace(0, T_FRONT_MAX, 61)
-        zs = [np.interp(tg, r["curves"][:, 1], r["curves"][:, 2]) for r in results]
+        zs = [np.interp(tg, *finite_curve(r["curves"], COL[fsel])) for r in results]
         hs = [np.interp(tg, r["curves"][:, 3], r["curves"][:, 4]) for r in results]
         dz = [math.sqrt(np.mean((zs[i + 1] - zs[i]) ** 2)) for i in range(len(zs) - 1)]
         dh = [math.sqrt(np.mean((hs[i + 1] - hs[i]) ** 2)) for i in range(len(hs) - 1)]
@@ -330,36 +521,52 @@ def main():
                   % (results[i]["n"], results[i + 1]["n"], results[i + 2]["n"],
                      math.log(dz[i] / dz[i + 1]) / math.log(q),
                      math.log(dh[i] / dh[i + 1]) / math.log(q)))
+    # The target rows use the --front definition; every definition's rows follow, suffixed.
     # The self-convergence order against the finest run: e_k = RMS over T in [0, T_max] of
     # Z_k - Z_finest for each coarser run k, the order the least-squares slope of ln e_k
-    # against ln spacing_k (and per pair of successive coarser runs). T_max is 3, or less
-    # when a reused run stopped early.
-    rows = []
-    order = float("nan")
-    if len(results) >= 3:
-        tmax = min([T_FRONT_MAX] + [r["curves"][-1, 1] for r in results])
-        tg = np.linspace(0, tmax, 61)
-        zf = np.interp(tg, results[-1]["curves"][:, 1], results[-1]["curves"][:, 2])
-        ek = [math.sqrt(np.mean((np.interp(tg, r["curves"][:, 1], r["curves"][:, 2]) - zf) ** 2))
-              for r in results[:-1]]
-        sk = [r["spacing"] for r in results[:-1]]
-        order = np.polyfit(np.log(sk), np.log(ek), 1)[0]
-        for r, e in zip(results[:-1], ek):
-            print("front error against the finest (a/%g) on T in [0, %.3g]: a/%g %.4f"
-                  % (results[-1]["n"], tmax, r["n"], e))
-            rows.append(("dam_break_2d", "front_error_vs_finest_a%g" % r["n"], e, None, "info"))
-        print("self-convergence order of the front against the finest: %.2f (target >= 1) -> %s"
-              % (order, "PASS" if order >= 1 else "MISS"))
-        rows.append(("dam_break_2d", "front_self_convergence_order", float(order), 1.0,
+    # against ln spacing_k. T_max is 3, or less when a reused run stopped early.
+    rows = [("dam_break_2d", "front_definition", fsel, None, "info")]
+    r = results[-1]
+    if fsel in conv:
+        order, ek, tmax = conv[fsel]
+        for rk, e in zip(results[:-1], ek):
+            rows.append(("dam_break_2d", "front_error_vs_finest_a%g" % rk["n"], e, None, "info"))
+        rows.append(("dam_break_2d", "front_self_convergence_order", order, 1.0,
                      bool(order >= 1)))
         rows.append(("dam_break_2d", "front_self_convergence_t_max", float(tmax), None, "info"))
-    r = results[-1]
     rows.append(("dam_break_2d", "front_rms_finest", r["front_rms"], 0.10,
                  bool(r["front_rms"] <= 0.10)))
     rows.append(("dam_break_2d", "finest_resolution_a_over_dx", float(r["n"]), None, "info"))
     rows.append(("dam_break_2d", "height_rms_finest", r["height_rms"], None, "info"))
-    print("finest run a/%g: front RMS %.4f against the experiment (target <= 0.10) -> %s"
-          % (r["n"], r["front_rms"], "PASS" if r["front_rms"] <= 0.10 else "MISS"))
+    for k in FRONT_DEFS:
+        if k in conv:
+            order, ek, tmax = conv[k]
+            for rk, e in zip(results[:-1], ek):
+                rows.append(("dam_break_2d", "front_%s_error_vs_finest_a%g" % (k, rk["n"]), e,
+                             None, "info"))
+            rows.append(("dam_break_2d", "front_%s_self_convergence_order" % k, order, 1.0,
+                         bool(order >= 1)))
+            print("front (%s): errors against a/%g on T in [0, %.3g]: %s; self-convergence "
+                  "order %.2f (target >= 1) -> %s"
+                  % (k, r["n"], tmax, ", ".join("a/%g %.4f" % (rk["n"], e)
+                                                for rk, e in zip(results[:-1], ek)),
+                     order, "PASS" if order >= 1 else "MISS"))
+        e = r["frms"][k]
+        if not math.isfinite(e):
+            continue
+        rows.append(("dam_break_2d", "front_%s_rms_finest" % k, e, 0.10, bool(e <= 0.10)))
+        st, sz = finite_curve(r["curves"], COL[k])
+        sel = front_ref[:, 0] <= min(T_FRONT_MAX, st.max())
+        bias = float(np.mean(np.interp(front_ref[sel, 0], st, sz) - front_ref[sel, 1]))
+        t0, e0 = best_shift(front_ref, st, sz, T_FRONT_MAX)
+        rows.append(("dam_break_2d", "front_%s_bias_finest" % k, bias, None, "info"))
+        rows.append(("dam_break_2d", "front_%s_time_shift_T" % k, t0, None, "info"))
+        rows.append(("dam_break_2d", "front_%s_rms_finest_shifted" % k, e0, None, "info"))
+        print("front (%s) of a/%g against the experiment: RMS %.4f (target <= 0.10) -> %s; "
+              "mean of simulated - measured %+.4f; delayed by T0 = %.3f: RMS %.4f"
+              % (k, r["n"], e, "PASS" if e <= 0.10 else "MISS", bias, t0, e0))
+    print("finest run a/%g: front (%s) RMS %.4f against the experiment (target <= 0.10) -> %s"
+          % (r["n"], fsel, r["front_rms"], "PASS" if r["front_rms"] <= 0.10 else "MISS"))
     write_summary(out / (args.name + "_summary.csv"), rows)
 
 
