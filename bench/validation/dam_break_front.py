@@ -325,6 +325,7 @@ def best_shift(ref, sim_t, sim_z, xmax):
 
 
 def main():
+    global N2, T_FRONT_MAX
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--sph", default=str(REPO / "build" / "drivers" / "sph"))
     ap.add_argument("--out", default="dam_break_front_out")
@@ -353,9 +354,12 @@ def main():
     ap.add_argument("--front", default="fraction", choices=FRONT_DEFS,
                     help="the front of the target rows (default %(default)s; every "
                     "definition's rows are written)")
+    ap.add_argument("--t-max", type=float, default=T_FRONT_MAX,
+                    help="compare the front on T in [0, T_MAX] (default %(default)s; a reused "
+                    "run that stopped earlier lowers it for the self-convergence)")
     args = ap.parse_args()
-    global N2
     N2 = args.n2
+    T_FRONT_MAX = args.t_max
     fsel = args.front
 
     if N2 == 2:
@@ -506,8 +510,9 @@ def main():
         print("(a positive order means the error falls as the spacing shrinks)")
         # Self-convergence: the experiment is not the converged solution of this model, so
         # the change between successive resolutions is printed too, on a common grid
-        # T in [0, 3] (front) and tau in [0, 3] (height).
-        tg = np.linspace(0, T_FRONT_MAX, 61)
+        # T in [0, 3] (front) and tau in [0, 3] (height), or up to where the shortest
+        # reused run stopped.
+        tg = np.linspace(0, min([T_FRONT_MAX] + [r["curves"][-1, 1] for r in results]), 61)
         zs = [np.interp(tg, *finite_curve(r["curves"], COL[fsel])) for r in results]
         hs = [np.interp(tg, r["curves"][:, 3], r["curves"][:, 4]) for r in results]
         dz = [math.sqrt(np.mean((zs[i + 1] - zs[i]) ** 2)) for i in range(len(zs) - 1)]
@@ -527,15 +532,25 @@ def main():
     # against ln spacing_k. T_max is 3, or less when a reused run stopped early.
     rows = [("dam_break_2d", "front_definition", fsel, None, "info")]
     r = results[-1]
+    # A reused run that stopped before T_max: its rows are written with pass = "partial".
+    short = min(rk["curves"][-1, 1] for rk in results) < T_FRONT_MAX
+
+    def verdict(ok):
+        return "partial" if short else bool(ok)
+
     if fsel in conv:
         order, ek, tmax = conv[fsel]
         for rk, e in zip(results[:-1], ek):
             rows.append(("dam_break_2d", "front_error_vs_finest_a%g" % rk["n"], e, None, "info"))
         rows.append(("dam_break_2d", "front_self_convergence_order", order, 1.0,
-                     bool(order >= 1)))
+                     verdict(order >= 1)))
         rows.append(("dam_break_2d", "front_self_convergence_t_max", float(tmax), None, "info"))
     rows.append(("dam_break_2d", "front_rms_finest", r["front_rms"], 0.10,
-                 bool(r["front_rms"] <= 0.10)))
+                 verdict(r["front_rms"] <= 0.10)))
+    rows.append(("dam_break_2d", "front_rms_finest_points", float(r["front_points"]), None,
+                 "info"))
+    rows.append(("dam_break_2d", "front_rms_finest_t_reached", float(r["curves"][-1, 1]), None,
+                 "info"))
     rows.append(("dam_break_2d", "finest_resolution_a_over_dx", float(r["n"]), None, "info"))
     rows.append(("dam_break_2d", "height_rms_finest", r["height_rms"], None, "info"))
     for k in FRONT_DEFS:
@@ -545,16 +560,32 @@ def main():
                 rows.append(("dam_break_2d", "front_%s_error_vs_finest_a%g" % (k, rk["n"]), e,
                              None, "info"))
             rows.append(("dam_break_2d", "front_%s_self_convergence_order" % k, order, 1.0,
-                         bool(order >= 1)))
+                         verdict(order >= 1)))
+            # The order from the changes between successive runs, ln(d_k / d_k+1) / ln 2 with
+            # d_k = RMS of Z_k+1 - Z_k on the same T window: it does not take the finest run
+            # as exact, which the order against the finest does (with d ~ s^p that one reads
+            # ln((4^p - 1) / (2^p - 1)) / ln 2 > p from three runs).
+            tg = np.linspace(0, tmax, 61)
+            zs = [np.interp(tg, *finite_curve(rk["curves"], COL[k])) for rk in results]
+            dz = [math.sqrt(np.mean((zs[i + 1] - zs[i]) ** 2)) for i in range(len(zs) - 1)]
+            for i in range(len(dz) - 1):
+                q = math.log(dz[i] / dz[i + 1]) / math.log(results[i + 1]["spacing"]
+                                                           / results[i + 2]["spacing"])
+                rows.append(("dam_break_2d", "front_%s_successive_order_a%g_a%g_a%g"
+                             % (k, results[i]["n"], results[i + 1]["n"], results[i + 2]["n"]),
+                             q, None, "info"))
+                print("front (%s): successive-change order from a/%g, a/%g, a/%g on T in "
+                      "[0, %.3g]: %.2f" % (k, results[i]["n"], results[i + 1]["n"],
+                                           results[i + 2]["n"], tmax, q))
             print("front (%s): errors against a/%g on T in [0, %.3g]: %s; self-convergence "
                   "order %.2f (target >= 1) -> %s"
                   % (k, r["n"], tmax, ", ".join("a/%g %.4f" % (rk["n"], e)
                                                 for rk, e in zip(results[:-1], ek)),
-                     order, "PASS" if order >= 1 else "MISS"))
+                     order, "PARTIAL" if short else "PASS" if order >= 1 else "MISS"))
         e = r["frms"][k]
         if not math.isfinite(e):
             continue
-        rows.append(("dam_break_2d", "front_%s_rms_finest" % k, e, 0.10, bool(e <= 0.10)))
+        rows.append(("dam_break_2d", "front_%s_rms_finest" % k, e, 0.10, verdict(e <= 0.10)))
         st, sz = finite_curve(r["curves"], COL[k])
         sel = front_ref[:, 0] <= min(T_FRONT_MAX, st.max())
         bias = float(np.mean(np.interp(front_ref[sel, 0], st, sz) - front_ref[sel, 1]))
@@ -564,9 +595,11 @@ def main():
         rows.append(("dam_break_2d", "front_%s_rms_finest_shifted" % k, e0, None, "info"))
         print("front (%s) of a/%g against the experiment: RMS %.4f (target <= 0.10) -> %s; "
               "mean of simulated - measured %+.4f; delayed by T0 = %.3f: RMS %.4f"
-              % (k, r["n"], e, "PASS" if e <= 0.10 else "MISS", bias, t0, e0))
+              % (k, r["n"], e, "PARTIAL" if short else "PASS" if e <= 0.10 else "MISS", bias,
+                 t0, e0))
     print("finest run a/%g: front (%s) RMS %.4f against the experiment (target <= 0.10) -> %s"
-          % (r["n"], fsel, r["front_rms"], "PASS" if r["front_rms"] <= 0.10 else "MISS"))
+          % (r["n"], fsel, r["front_rms"],
+             "PARTIAL" if short else "PASS" if r["front_rms"] <= 0.10 else "MISS"))
     write_summary(out / (args.name + "_summary.csv"), rows)
 
 
