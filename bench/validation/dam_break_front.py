@@ -17,7 +17,7 @@ at (i + 1/2) s, so every definition gives 1 on the initial column, the fraction 
                 falls below 1/2 going out from the back wall: the leading edge of the
                 water on the floor (the default)
     neighbours  max x over floor-layer particles (y < s) with >= 6 fluid neighbours
-                within R, + s/2
+                within R (brute force over the floor band), + s/2
     max         max x over fluid particles with y < s (the floor layer) + s/2 (the
                 definition of the earlier results)
   h_back  = max y over particles with x < s (the layer at the back wall) + s/2
@@ -159,13 +159,16 @@ def front_neighbours(x, s, support, min_neighbours=None):
     """The farthest floor-layer particle (y < s) with at least min_neighbours other fluid
     particles within the kernel support, plus s/2: an isolated particle or a one-particle
     chain shot ahead of the surge is not the front."""
-    from scipy.spatial import cKDTree
     k = FRONT_MIN_NEIGHBOURS if min_neighbours is None else min_neighbours
     floor = np.nonzero(x[:, 1] < s)[0]
     if not len(floor):
         return float("nan")
-    tree = cKDTree(x)
-    counts = np.array([len(v) - 1 for v in tree.query_ball_point(x[floor], support)])
+    band = x[x[:, 1] < s + support]          # every neighbour of a floor particle is here
+    counts = np.zeros(len(floor), dtype=int)
+    for i0 in range(0, len(floor), 256):     # brute force over the band, in blocks
+        p = x[floor[i0:i0 + 256]]
+        d2 = (p[:, None, 0] - band[None, :, 0]) ** 2 + (p[:, None, 1] - band[None, :, 1]) ** 2
+        counts[i0:i0 + 256] = (d2 < support * support).sum(axis=1) - 1
     ok = floor[counts >= k]
     return x[ok, 0].max() + 0.5 * s if len(ok) else float("nan")
 
