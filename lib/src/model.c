@@ -300,7 +300,13 @@ sph_status model_register_fields(sph_sim *sim)
              /* the scheme's per-particle pressure term (p V, or p / rho^2): its unit is the
               * scheme's */
              add_field(sim, &sim->f.pvol, "pressure_term", "-", FIELD_F64, 1, FIELD_SORT) &&
-             add_field(sim, &sim->f.nmask, "neighbour_mask", "1", FIELD_I64, NBR_MASK_WORDS, 0);
+             /* the density pass's mask (summation), the force pass's words for the
+              * continuity kick (physics/neighbours.h), or one unused word */
+             (sim->mask_words =
+                  sim->model.summation ? NBR_MASK_WORDS
+                  : sim->model.kick    ? nbr_mask_words_for(dim, sim->model.support, sc->spacing)
+                                       : 1) > 0 &&
+             add_field(sim, &sim->f.nmask, "neighbour_mask", "1", FIELD_I64, sim->mask_words, 0);
     if (ok && sim->model.walls) /* always written: a reader must tell walls from fluid */
         ok = add_field(sim, &sim->f.wall, "boundary", "1", FIELD_U8, 1, state);
     if (ok && sim->model.continuity)

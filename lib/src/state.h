@@ -183,6 +183,12 @@ struct sph_sim {
     size_t n_global; /* particles over all ranks, at the last observation */
     int pass_failed; /* a pass could not get scratch memory */
     int mask_valid;  /* f.nmask holds this rates call's density neighbours */
+    /* The neighbour words a scheme's force pass keeps for the continuity kick
+     * (physics/neighbours.h). */
+    int mask_words;        /* f.nmask's 64-bit words per particle */
+    int kick_mask_valid;   /* f.nmask holds this rates call's force-pass words */
+    int nbr_keep_off;      /* every pass takes the distance test (a switch for the tests) */
+    uint64_t nbr_tests[2]; /* distance tests of the force and kick passes since init */
 
     sim_clock clock;
     sim_step_stats stats;

@@ -219,3 +219,92 @@ SIMD_FN static inline size_t NB(gather_vec)(const double *SPH_RESTRICT x, uint32
     const size_t words = NB(select)(x, i, cell, s2, b);
     return NB(list_bits)(x, i, b->bits, words, b);
 }
+
+/* The force pass's list by the vector selection (NB(list_bits): r^2 > 0), its candidate
+ * words kept in mk (its width at least nbr_words(cell->ncand); NULL: not kept) for a later
+ * pass at the same positions and support, and the cell's candidates counted as tests. */
+SIMD_FN static inline size_t NB(select_keep)(const double *SPH_RESTRICT x, uint32_t i,
+                                             const nbr_cell *cell, double s2, uint64_t *mk,
+                                             nbr_buf *b)
+{
+    const size_t words = NB(select)(x, i, cell, s2, b);
+    b->tests += cell->ncand;
+    for (size_t w = 0; w < words && mk; w++)
+        mk[w] = b->bits[w];
+    return NB(list_bits)(x, i, b->bits, words, b);
+}
+
+/* NB(list_bits) from the cell's candidate positions (b->cx, NB(cell_candidates) with pos),
+ * the separations by the same expressions, so the same list and bits, written by component
+ * (b->dx: x, y, z blocks of b->cap each) for the vectorised pair terms. */
+SIMD_FN static inline size_t NB(list_soa)(const double *SPH_RESTRICT x, uint32_t i,
+                                          const uint64_t *bits, size_t words, nbr_buf *b)
+{
+    const double *xi = x + (size_t)i * DIM;
+    const double x0 = xi[0], x1 = xi[1], x2 = DIM == 3 ? xi[DIM - 1] : 0.0;
+    const size_t cap = b->cap;
+    const double *SPH_RESTRICT c0 = b->cx, *SPH_RESTRICT c1 = c0 + cap, *SPH_RESTRICT c2 = c1 + cap;
+    const uint32_t *SPH_RESTRICT cj = b->cj;
+    uint32_t *SPH_RESTRICT idx = b->idx;
+    double *SPH_RESTRICT r2o = b->r2, *SPH_RESTRICT d0o = b->dx, *SPH_RESTRICT d1o = d0o + cap,
+                         *SPH_RESTRICT d2o = d1o + cap;
+    size_t n = 0;
+    for (size_t w = 0; w < words; w++) {
+        uint64_t word = bits[w];
+        while (word) {
+            const size_t q = w * 64 + (size_t)__builtin_ctzll(word);
+            word &= word - 1;
+            const double d0 = x0 - c0[q], d1 = x1 - c1[q];
+            double r2 = d0 * d0 + d1 * d1;
+            d0o[n] = d0;
+            d1o[n] = d1;
+            if (DIM == 3) {
+                const double d2 = x2 - c2[q];
+                r2 += d2 * d2;
+                d2o[n] = d2;
+            }
+            idx[n] = cj[q];
+            r2o[n] = r2;
+            n += r2 != 0.0;
+        }
+    }
+    return n;
+}
+
+/* 1 when every candidate of the cell is a wall particle whose vec (velocity, or
+ * acceleration + off) is exactly 0: every pair term of a velocity or acceleration
+ * difference is then a zero and each wall's sum +0, which the passes write without the
+ * pairs (a sum from +0 of zeros is +0). */
+SIMD_FN static inline int NB(cell_walls_still)(const nbr_cell *cell,
+                                               const uint8_t *SPH_RESTRICT wall,
+                                               const double *SPH_RESTRICT vec, const double *off)
+{
+    if (!wall)
+        return 0;
+    const double o0 = off ? off[0] : 0.0, o1 = off ? off[1] : 0.0;
+    const double o2 = off ? off[DIM - 1] : 0.0;
+    for (int r = 0; r < cell->nr; r++) { /* branch-free along a range, a verdict per range */
+        int moving = 0;
+        for (uint32_t j = cell->rb[r]; j < cell->re[r]; j++) {
+            const double *vj = vec + (size_t)j * DIM;
+            moving |= (wall[j] == 0) | (vj[0] + o0 != 0.0) | (vj[1] + o1 != 0.0);
+            if (DIM == 3)
+                moving |= vj[DIM - 1] + o2 != 0.0;
+        }
+        if (moving)
+            return 0;
+    }
+    return 1;
+}
+
+/* NB(select_keep) with the list by component (NB(list_soa)). */
+SIMD_FN static inline size_t NB(select_keep_soa)(const double *SPH_RESTRICT x, uint32_t i,
+                                                 const nbr_cell *cell, double s2, uint64_t *mk,
+                                                 nbr_buf *b)
+{
+    const size_t words = NB(select)(x, i, cell, s2, b);
+    b->tests += cell->ncand;
+    for (size_t w = 0; w < words && mk; w++)
+        mk[w] = b->bits[w];
+    return NB(list_soa)(x, i, b->bits, words, b);
+}

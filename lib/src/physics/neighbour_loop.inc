@@ -16,6 +16,9 @@
  *   which runs LOOP_CELL over the non-empty cells [c_lo, c_hi) (n: particles in the local
  *   array, which decides whether threads pay off) and returns 1 when a thread's buffer
  *   could not grow (its cells were skipped: the caller reports the pass as failed).
+ * Optional:
+ *   LOOP_TESTS a member of LOOP_CTX, a uint64_t pointer (or NULL) to which the loop adds the
+ *              distance tests its cells counted in b->tests (an integer sum: any order)
  * SIMD_FN (physics/per_dimension.inc, per_dimension_isa.inc) compiles it for the ISA.
  * The three names are undefined at the end, ready for the next instantiation.
  *
@@ -25,7 +28,8 @@
 SIMD_FN static int LOOP_NAME(const cells_grid *g, size_t c_lo, size_t c_hi, size_t n, const LOOP_CTX *ctx)
 {
     int failed = 0;
-#pragma omp parallel reduction(| : failed) if(n >= SPH_PAR_MIN_PAIRS)
+    uint64_t tests = 0;
+#pragma omp parallel reduction(| : failed) reduction(+ : tests) if(n >= SPH_PAR_MIN_PAIRS)
     {
         nbr_buf b = NBR_BUF_INIT;
 #pragma omp for schedule(dynamic, 32)
@@ -43,11 +47,19 @@ SIMD_FN static int LOOP_NAME(const cells_grid *g, size_t c_lo, size_t c_hi, size
             }
             LOOP_CELL(ctx, &cell, &b);
         }
+        tests += b.tests;
         nbr_buf_free(&b);
     }
+#ifdef LOOP_TESTS
+    if (ctx->LOOP_TESTS)
+        *ctx->LOOP_TESTS += tests;
+#else
+    (void)tests;
+#endif
     return failed;
 }
 
 #undef LOOP_NAME
 #undef LOOP_CTX
 #undef LOOP_CELL
+#undef LOOP_TESTS

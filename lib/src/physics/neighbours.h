@@ -8,9 +8,12 @@
  * Invariants:
  * - Neighbours are listed in candidate order, which is (cell, id) order: every sum over
  *   them is bit-identical for any thread count.
- * - The mask holds NBR_MASK_WORDS 64-bit words per particle: bit q is set when candidate q
- *   passed the density pass's distance test. A later pass at the same positions and with
- *   the same support reads its neighbours from it and selects exactly the same list. */
+ * - The mask holds 64-bit words per particle: bit q is set when candidate q passed the
+ *   distance test of the pass that wrote it (the density pass, NBR_MASK_WORDS words, or,
+ *   without one, a scheme's force pass, sim->mask_words words, for the continuity kick). A
+ *   later pass at the same positions and with the same support reads its neighbours from
+ *   it and selects exactly the same list; a cell whose candidates do not fit the width
+ *   takes the test in every pass. */
 #ifndef SPH_NEIGHBOURS_H
 #define SPH_NEIGHBOURS_H
 
@@ -26,10 +29,30 @@
 extern "C" {
 #endif
 
-/* Candidates a particle's neighbour mask can hold: 5^3 half-support cells of about one
- * particle each give about 125; denser cells fall back to the full test. */
+/* Candidates the density pass's neighbour mask can hold: 5^3 half-support cells of about
+ * one particle each give about 125; denser cells fall back to the full test. */
 #define NBR_MASK_WORDS 3
 #define NBR_MASK_BITS (64 * NBR_MASK_WORDS)
+/* The widest mask the force pass writes for the kick (1024 candidates, 128 bytes a
+ * particle): wider cells take the test. */
+#define NBR_MASK_WORDS_MAX 16
+
+/* The force pass's mask width for a lattice of the given spacing: the candidates of a cell
+ * fill (2 CELLS_REACH + 1) cells of support / CELLS_REACH per axis, (2.5 support /
+ * spacing)^dim particles at the lattice's density, with a quarter more room for a cell
+ * that holds more (compression, the lattice's phase against the grid); at least
+ * NBR_MASK_WORDS, at most NBR_MASK_WORDS_MAX. */
+static inline int nbr_mask_words_for(int dim, double support, double spacing)
+{
+    if (!(spacing > 0.0)) /* particles from a file: no lattice to count on */
+        return NBR_MASK_WORDS;
+    const double side = (2 * CELLS_REACH + 1) * support / CELLS_REACH / spacing;
+    double cand = 1.25 * side * side * (dim == 3 ? side : 1.0);
+    if (!(cand < 64.0 * NBR_MASK_WORDS_MAX)) /* NaN too */
+        return NBR_MASK_WORDS_MAX;
+    const int w = (int)((size_t)cand / 64 + 1);
+    return w < NBR_MASK_WORDS ? NBR_MASK_WORDS : w;
+}
 
 typedef struct nbr_buf {
     size_t cap;
@@ -48,10 +71,11 @@ typedef struct nbr_buf {
     uint64_t *bits;
     double *terms;
     double *cx;
+    uint64_t tests; /* distance tests this buffer's cells took (a pass statistic) */
 } nbr_buf;
 
 #define NBR_TERMS 5
-#define NBR_BUF_INIT {0, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL}
+#define NBR_BUF_INIT {0, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, 0}
 
 /* Candidates rounded up to whole mask words. */
 static inline size_t nbr_words(size_t ncand) { return (ncand + 63) / 64; }

@@ -42,6 +42,10 @@ typedef struct wcsph_force_ctx {
     const double *rgrad; /* scheme.diffusion antuono: the renormalised density gradient */
     int wall_heat; /* motion: the fluid takes the whole heat of its wall pairs (a scene with
                       boundary.motions) */
+    uint64_t *mask_out; /* the selection's words kept for the kick (sim->mask_words a
+                           particle), NULL when no kick follows */
+    int mask_words;
+    uint64_t *tests; /* the pass's distance tests are added here */
 } wcsph_force_ctx;
 
 typedef struct wcsph_wall_ctx {
@@ -64,6 +68,11 @@ typedef struct wcsph_kick_ctx {
     double fext[3];
     double s2, wcg, wih;
     int adami, wend;
+    const uint64_t *mask; /* the force pass's words, NULL when it kept none */
+    int mask_words;
+    uint64_t *tests;
+    const double *v; /* the force pass's test of walls at rest (dynamic walls) */
+    int dyn_walls;
 } wcsph_kick_ctx;
 
 #define PER_DIM_FILE "schemes/wcsph_loops.inc"
@@ -229,6 +238,12 @@ static void wcsph_forces(sph_sim *sim)
     wcsph_renorm(sim);
     c.rgrad = cont && sim->f.rho_grad >= 0 ? fields_data(r, sim->f.rho_grad) : NULL;
     c.wall_heat = sim->motion.f_body >= 0;
+    /* the selection kept for the continuity kick, which runs at the same positions with the
+     * same support (physics/neighbours.h) */
+    sim->kick_mask_valid = md->kick && !c.have_mask && !sim->nbr_keep_off;
+    c.mask_out = sim->kick_mask_valid ? fields_data(r, sim->f.nmask) : NULL;
+    c.mask_words = sim->mask_words;
+    c.tests = &sim->nbr_tests[0];
     const size_t lo = sim->dc.cell_lo, hi = sim->dc.cell_hi;
     sim->pass_failed |= sim->sc.dim == 2
                             ? SIMD_PICK(wcsph_forces_loop_2d)(&sim->grid, lo, hi, r->n, &c)
@@ -244,7 +259,10 @@ static void wcsph_continuity_kick(sph_sim *sim)
                         fields_data(r, sim->f.acc), fields_data(r, sim->f.wall),
                         fields_data(r, sim->f.drho_kick), k, {0, 0, 0},
                         sim->model.support * sim->model.support, k.cg / k.h, 0.5 / k.h,
-                        sim->model.adami, k.kind == KERNEL_WENDLAND};
+                        sim->model.adami, k.kind == KERNEL_WENDLAND,
+                        sim->kick_mask_valid ? fields_data(r, sim->f.nmask) : NULL,
+                        sim->mask_words, &sim->nbr_tests[1], fields_data(r, sim->f.vel),
+                        !sim->model.adami};
     for (int q = 0; q < 3; q++)
         c.fext[q] = sim->model.fext[q];
     const size_t lo = sim->dc.cell_lo, hi = sim->dc.cell_hi;

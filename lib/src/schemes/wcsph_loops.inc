@@ -9,6 +9,99 @@ static inline double NB(wc_dwdr_r)(const kernel_t *k, int wend, double wcg, doub
     return wend ? phys_wendland_dwdr_r(wcg, wih, rr) : kernel_dwdr(k, rr) / rr;
 }
 
+/* The force pass's terms for the common case (Wendland C2, no XSPH, internal energy, colour
+ * field, laminar viscosity or renormalised gradients), vectorised across i's n neighbours
+ * (r^2 > 0, their separations by component): per neighbour q the continuity term (tc), the delta-SPH term (td, -0 where the
+ * pair takes none: x + -0 = x exactly, also for x = -0) and, for a fluid i (fi), the
+ * acceleration's components (t0, t1, t2), each by the expressions of the general loop below,
+ * so that their sums in neighbour order are its bits. */
+SIMD_FN __attribute__((noinline)) static void
+NB(wcsph_force_terms)(const wcsph_force_ctx *ctx, size_t n, const uint32_t *SPH_RESTRICT idx,
+                      const double *SPH_RESTRICT r2s, const double *SPH_RESTRICT d0s,
+                      const double *SPH_RESTRICT d1s, const double *SPH_RESTRICT d2s,
+                      const double *vi, double pri, double rhoi, int fi, int diff,
+                      double *SPH_RESTRICT tc, double *SPH_RESTRICT td, double *SPH_RESTRICT t0,
+                      double *SPH_RESTRICT t1, double *SPH_RESTRICT t2)
+{
+    const double *SPH_RESTRICT v = ctx->v, *SPH_RESTRICT m = ctx->m;
+    const double *SPH_RESTRICT rho = ctx->rho, *SPH_RESTRICT vol = ctx->vol;
+    const double *SPH_RESTRICT pr = ctx->pr;
+    const uint8_t *SPH_RESTRICT wall = ctx->wall;
+    const double wcg = ctx->wcg, wih = ctx->wih, dhc = ctx->dhc, hyd = ctx->hyd;
+    const double ach = ctx->ach, h2 = ctx->h2;
+    const int use_visc = ctx->use_visc, cont = ctx->cont;
+    const double vi0 = vi[0], vi1 = vi[1], vi2 = vi[DIM - 1];
+    const double fe0 = ctx->fext[0], fe1 = ctx->fext[1], fe2 = ctx->fext[DIM - 1];
+    for (size_t q = 0; q < n; q++) {
+        const size_t j = idx[q], jd = j * DIM;
+        const double r2 = r2s[q], rr = sqrt(r2);
+        const double dx0 = d0s[q], dx1 = d1s[q], dx2 = DIM == 3 ? d2s[q] : 0.0;
+        const double dwr = phys_wendland_dwdr_r(wcg, wih, rr);
+        double vdx = 0.0;
+        vdx += (vi0 - v[jd]) * dx0;
+        vdx += (vi1 - v[jd + 1]) * dx1;
+        if (DIM == 3)
+            vdx += (vi2 - v[jd + DIM - 1]) * dx2;
+        if (cont)
+            tc[q] = phys_continuity(m[j], vdx, dwr);
+        if (diff) {
+            double gdx = 0.0; /* g . (x_j - x_i) */
+            gdx -= fe0 * dx0;
+            gdx -= fe1 * dx1;
+            if (DIM == 3)
+                gdx -= fe2 * dx2;
+            const double dd = phys_delta_diffusion(dhc, vol[j], rhoi, rho[j], hyd * gdx, dwr);
+            td[q] = wall && wall[j] ? -0.0 : dd;
+        }
+        if (!fi)
+            continue;
+        double pij = 0.0;
+        if (use_visc) { /* phys_monaghan_pi without its branch: the same value */
+            const double mu = vdx / (r2 + 0.01 * h2);
+            const double pa = -ach * mu / (0.5 * (rhoi + rho[j]));
+            pij = vdx >= 0.0 ? 0.0 : pa;
+        }
+        const double fa = phys_wc_accel_factor(m[j], pri, pr[j], pij, dwr);
+        t0[q] = fa * dx0;
+        t1[q] = fa * dx1;
+        if (DIM == 3)
+            t2[q] = fa * dx2;
+    }
+}
+
+/* The sums of the force terms in neighbour order, each from +0 (dr: the continuity term,
+ * then the delta-SPH one, pair by pair, as the general loop adds them). */
+SIMD_FN SIMD_IN_ORDER static void NB(wcsph_force_sums)(size_t n, int cont, int diff, int fi,
+                                                       const double *SPH_RESTRICT tc,
+                                                       const double *SPH_RESTRICT td,
+                                                       const double *SPH_RESTRICT t0,
+                                                       const double *SPH_RESTRICT t1,
+                                                       const double *SPH_RESTRICT t2,
+                                                       double *dr, double f[DIM])
+{
+    double d = 0.0, a0 = 0.0, a1 = 0.0, a2 = 0.0;
+    if (cont && diff)
+        for (size_t q = 0; q < n; q++) {
+            d += tc[q];
+            d += td[q];
+        }
+    else if (cont)
+        for (size_t q = 0; q < n; q++)
+            d += tc[q];
+    if (fi)
+        for (size_t q = 0; q < n; q++) {
+            a0 += t0[q];
+            a1 += t1[q];
+            if (DIM == 3)
+                a2 += t2[q];
+        }
+    *dr = d;
+    f[0] = a0;
+    f[1] = a1;
+    if (DIM == 3)
+        f[DIM - 1] = a2;
+}
+
 /* Acceleration, d rho/dt (continuity), XSPH, de/dt and the colour field, per particle over
  * its neighbours (fluid and wall particles alike). Wall particles get the acceleration
  * that cancels the body force, so every integrator leaves them at rest without a branch of
@@ -38,7 +131,17 @@ SIMD_FN static void NB(wcsph_forces_cell)(const wcsph_force_ctx *ctx, const nbr_
         fe[q] = ctx->fext[q];
         fneg[q] = -ctx->fext[q];
     }
+    /* The neighbours from the density pass's mask when it holds them, else by the vector
+     * selection, whose words are kept for the kick (mask_out) when the cell fits its width. */
     const int use_mask = ctx->have_mask && cell->ncand <= NBR_MASK_BITS;
+    const size_t mw = (size_t)ctx->mask_words;
+    uint64_t *SPH_RESTRICT mko = ctx->mask_out && cell->ncand <= 64 * mw ? ctx->mask_out : NULL;
+    const int fast = wend && !use_xsph && !use_e && !use_surf && !use_lam && !rgrad;
+    /* dynamic walls among walls at rest only: every continuity term is a zero */
+    const int still = cont && dyn_walls && NB(cell_walls_still)(cell, wall, v, NULL);
+    if (!still)
+        NB(cell_candidates)(x, cell, fast || !use_mask, b);
+    const int diff = cont && dhc > 0.0;
     for (uint32_t i = cell->first; i < cell->end; i++) {
         const int wi = wall ? wall[i] : 0;
         if (wi) {
@@ -57,10 +160,33 @@ SIMD_FN static void NB(wcsph_forces_cell)(const wcsph_force_ctx *ctx, const nbr_
             }
             if (cont)
                 drho[i] = 0.0;
-            if (!dyn_walls)
+            if (!dyn_walls || still)
                 continue;
         }
-        const size_t n = NB(gather_pass)(x, i, cell, s2, ctx->nmask, use_mask, b);
+        const uint64_t *dmk = use_mask ? ctx->nmask + (size_t)i * NBR_MASK_WORDS : NULL;
+        uint64_t *kmk = mko ? mko + (size_t)i * mw : NULL;
+        if (fast) {
+            /* without i and the particles coincident with it: no direction for a gradient */
+            const size_t n = dmk ? NB(list_soa)(x, i, dmk, NBR_MASK_WORDS, b)
+                                 : NB(select_keep_soa)(x, i, cell, s2, kmk, b);
+            double *SPH_RESTRICT tb = b->terms;
+            const double *dd = b->dx;
+            const size_t cap = b->cap;
+            double f[DIM], dr;
+            NB(wcsph_force_terms)(ctx, n, b->idx, b->r2, dd, dd + cap, dd + 2 * cap,
+                                  v + (size_t)i * DIM, pr[i], rho[i], !wi, diff && !wi, tb,
+                                  tb + cap, tb + 2 * cap, tb + 3 * cap, tb + 4 * cap);
+            NB(wcsph_force_sums)(n, cont, diff && !wi, !wi, tb, tb + cap, tb + 2 * cap,
+                                 tb + 3 * cap, tb + 4 * cap, &dr, f);
+            if (cont)
+                drho[i] = dr;
+            if (!wi)
+                for (int a = 0; a < DIM; a++)
+                    acc[(size_t)i * DIM + a] = f[a];
+            continue;
+        }
+        const size_t n = dmk ? NB(list_bits)(x, i, dmk, NBR_MASK_WORDS, b)
+                             : NB(select_keep)(x, i, cell, s2, kmk, b);
         const uint32_t *idx = b->idx;
         const double *r2s = b->r2, *dxs = b->dx;
         const double *vi = v + (size_t)i * DIM;
@@ -70,8 +196,6 @@ SIMD_FN static void NB(wcsph_forces_cell)(const wcsph_force_ctx *ctx, const nbr_
         for (size_t q = 0; q < n; q++) {
             const uint32_t j = idx[q];
             const double r2 = r2s[q];
-            if (r2 == 0.0)
-                continue; /* coincident particles: no direction for a gradient */
             const double rr = sqrt(r2);
             const double *dx = dxs + q * DIM, *vj = v + (size_t)j * DIM;
             const double dwr = NB(wc_dwdr_r)(&k, wend, wcg, wih, rr);
@@ -148,6 +272,7 @@ SIMD_FN static void NB(wcsph_forces_cell)(const wcsph_force_ctx *ctx, const nbr_
 #define LOOP_NAME NB(wcsph_forces_loop)
 #define LOOP_CTX wcsph_force_ctx
 #define LOOP_CELL NB(wcsph_forces_cell)
+#define LOOP_TESTS tests
 #include "physics/neighbour_loop.inc"
 
 /* Adami walls: p_w = (sum_f p_f W + (g - a_w) . sum_f rho_f (x_w - x_f) W) / sum_f W over the
@@ -242,7 +367,8 @@ static void NB(wcsph_wall_cell)(const wcsph_wall_ctx *ctx, const nbr_cell *cell,
  * array from its components 0, 1, 2). */
 SIMD_FN __attribute__((noinline)) static void
 NB(wcsph_kick_terms)(size_t n, const uint32_t *SPH_RESTRICT idx, const double *SPH_RESTRICT r2s,
-                     const double *SPH_RESTRICT dxs, const double *SPH_RESTRICT m,
+                     const double *SPH_RESTRICT d0s, const double *SPH_RESTRICT d1s,
+                     const double *SPH_RESTRICT d2s, const double *SPH_RESTRICT m,
                      const double *SPH_RESTRICT aa, const double *SPH_RESTRICT ab,
                      const double *SPH_RESTRICT ac, double *SPH_RESTRICT tk, const double *ai,
                      const double *fe, double wcg, double wih)
@@ -253,10 +379,10 @@ NB(wcsph_kick_terms)(size_t n, const uint32_t *SPH_RESTRICT idx, const double *S
         const double rr = sqrt(r2s[q]);
         const size_t jd = (size_t)idx[q] * DIM;
         double adx = 0.0;
-        adx += (ai0 - (aa[jd] + fe0)) * dxs[q * DIM];
-        adx += (ai1 - (ab[jd] + fe1)) * dxs[q * DIM + 1];
+        adx += (ai0 - (aa[jd] + fe0)) * d0s[q];
+        adx += (ai1 - (ab[jd] + fe1)) * d1s[q];
         if (DIM == 3)
-            adx += (ai2 - (ac[jd] + fe2)) * dxs[q * DIM + DIM - 1];
+            adx += (ai2 - (ac[jd] + fe2)) * d2s[q];
         tk[q] = phys_continuity(m[idx[q]], adx, phys_wendland_dwdr_r(wcg, wih, rr));
     }
 }
@@ -283,8 +409,22 @@ SIMD_FN static void NB(wcsph_kick_cell)(const wcsph_kick_ctx *ctx, const nbr_cel
     double fe[DIM];
     for (int q = 0; q < DIM; q++)
         fe[q] = ctx->fext[q];
-    if (wend)
-        NB(cell_candidates)(x, cell, 1, b);
+    /* the force pass's words when it kept them for this cell (same positions, same
+     * support), else the vector selection */
+    if (NB(cell_walls_still)(cell, wall, acc, fe)) { /* walls at rest only: zeros */
+        for (uint32_t i = cell->first; i < cell->end; i++)
+            out[i] = 0.0;
+        return;
+    }
+    /* (the force pass keeps no words for a cell it settled as NB(cell_walls_still)) */
+    const size_t mw = (size_t)ctx->mask_words;
+    const uint64_t *SPH_RESTRICT mk =
+        ctx->mask && cell->ncand <= 64 * mw &&
+                !(ctx->dyn_walls && NB(cell_walls_still)(cell, wall, ctx->v, NULL))
+            ? ctx->mask
+            : NULL;
+    const size_t words = nbr_words(cell->ncand);
+    NB(cell_candidates)(x, cell, 1, b);
     for (uint32_t i = cell->first; i < cell->end; i++) {
         out[i] = 0.0;
         if (adami && wall && wall[i])
@@ -293,13 +433,16 @@ SIMD_FN static void NB(wcsph_kick_cell)(const wcsph_kick_ctx *ctx, const nbr_cel
         for (int a = 0; a < DIM; a++)
             ai[a] = acc[(size_t)i * DIM + a] + fe[a];
         if (wend) {
-            const size_t n = NB(gather_vec)(x, i, cell, s2, NULL, 0, b);
-            NB(wcsph_kick_terms)(n, b->idx, b->r2, b->dx, m, acc, acc + 1, acc + DIM - 1,
-                                 b->terms, ai, fe, wcg, wih);
+            const size_t n = mk ? NB(list_soa)(x, i, mk + (size_t)i * mw, words, b)
+                                : NB(select_keep_soa)(x, i, cell, s2, NULL, b);
+            const double *dd = b->dx;
+            NB(wcsph_kick_terms)(n, b->idx, b->r2, dd, dd + b->cap, dd + 2 * b->cap, m, acc,
+                                 acc + 1, acc + DIM - 1, b->terms, ai, fe, wcg, wih);
             out[i] = NB(wcsph_kick_sum)(n, b->terms);
             continue;
         }
-        const size_t n = NB(gather)(x, i, cell, s2, b);
+        const size_t n = mk ? NB(list_bits)(x, i, mk + (size_t)i * mw, words, b)
+                            : NB(select_keep)(x, i, cell, s2, NULL, b);
         for (size_t q = 0; q < n; q++) {
             const uint32_t j = b->idx[q];
             const double rr = sqrt(b->r2[q]);
@@ -316,4 +459,5 @@ SIMD_FN static void NB(wcsph_kick_cell)(const wcsph_kick_ctx *ctx, const nbr_cel
 #define LOOP_NAME NB(wcsph_kick_loop)
 #define LOOP_CTX wcsph_kick_ctx
 #define LOOP_CELL NB(wcsph_kick_cell)
+#define LOOP_TESTS tests
 #include "physics/neighbour_loop.inc"
