@@ -236,9 +236,11 @@ SIMD_FN static inline size_t NB(select_keep)(const double *SPH_RESTRICT x, uint3
 
 /* NB(list_bits) from the cell's candidate positions (b->cx, NB(cell_candidates) with pos),
  * the separations by the same expressions, so the same list and bits, written by component
- * (b->dx: x, y, z blocks of b->cap each) for the vectorised pair terms. */
-SIMD_FN static inline size_t NB(list_soa)(const double *SPH_RESTRICT x, uint32_t i,
-                                          const uint64_t *bits, size_t words, nbr_buf *b)
+ * (b->dx: x, y, z blocks of b->cap each) for the vectorised pair terms; r^2 from NB(select)
+ * (b->cr2) with have_r2. */
+SIMD_FN static inline size_t NB(list_soa_r2)(const double *SPH_RESTRICT x, uint32_t i,
+                                             const uint64_t *bits, size_t words, nbr_buf *b,
+                                             const int have_r2)
 {
     const double *xi = x + (size_t)i * DIM;
     const double x0 = xi[0], x1 = xi[1], x2 = DIM == 3 ? xi[DIM - 1] : 0.0;
@@ -263,12 +265,20 @@ SIMD_FN static inline size_t NB(list_soa)(const double *SPH_RESTRICT x, uint32_t
                 r2 += d2 * d2;
                 d2o[n] = d2;
             }
+            if (have_r2) /* NB(select)'s, the same value */
+                r2 = b->cr2[q];
             idx[n] = cj[q];
             r2o[n] = r2;
             n += r2 != 0.0;
         }
     }
     return n;
+}
+
+SIMD_FN static inline size_t NB(list_soa)(const double *SPH_RESTRICT x, uint32_t i,
+                                          const uint64_t *bits, size_t words, nbr_buf *b)
+{
+    return NB(list_soa_r2)(x, i, bits, words, b, 0);
 }
 
 /* 1 when every candidate of the cell is a wall particle whose vec (velocity, or
@@ -306,5 +316,5 @@ SIMD_FN static inline size_t NB(select_keep_soa)(const double *SPH_RESTRICT x, u
     b->tests += cell->ncand;
     for (size_t w = 0; w < words && mk; w++)
         mk[w] = b->bits[w];
-    return NB(list_soa)(x, i, b->bits, words, b);
+    return NB(list_soa_r2)(x, i, b->bits, words, b, 1);
 }

@@ -15,13 +15,15 @@ static inline double NB(wc_dwdr_r)(const kernel_t *k, int wend, double wcg, doub
  * pair takes none: x + -0 = x exactly, also for x = -0) and, for a fluid i (fi), the
  * acceleration's components (t0, t1, t2), each by the expressions of the general loop below,
  * so that their sums in neighbour order are its bits. */
-SIMD_FN __attribute__((noinline)) static void
-NB(wcsph_force_terms)(const wcsph_force_ctx *ctx, size_t n, const uint32_t *SPH_RESTRICT idx,
-                      const double *SPH_RESTRICT r2s, const double *SPH_RESTRICT d0s,
-                      const double *SPH_RESTRICT d1s, const double *SPH_RESTRICT d2s,
-                      const double *vi, double pri, double rhoi, int fi, int diff,
-                      double *SPH_RESTRICT tc, double *SPH_RESTRICT td, double *SPH_RESTRICT t0,
-                      double *SPH_RESTRICT t1, double *SPH_RESTRICT t2)
+SIMD_FN __attribute__((always_inline)) static inline void
+NB(wcsph_force_terms_body)(const wcsph_force_ctx *ctx, size_t n, const uint32_t *SPH_RESTRICT idx,
+                           const double *SPH_RESTRICT r2s, const double *SPH_RESTRICT d0s,
+                           const double *SPH_RESTRICT d1s, const double *SPH_RESTRICT d2s,
+                           const double *vi, double pri, double rhoi, const int fi,
+                           const int cont, const int diff, const int walls, const int visc,
+                           double *SPH_RESTRICT tc, double *SPH_RESTRICT td,
+                           double *SPH_RESTRICT t0, double *SPH_RESTRICT t1,
+                           double *SPH_RESTRICT t2)
 {
     const double *SPH_RESTRICT v = ctx->v, *SPH_RESTRICT m = ctx->m;
     const double *SPH_RESTRICT rho = ctx->rho, *SPH_RESTRICT vol = ctx->vol;
@@ -29,7 +31,6 @@ NB(wcsph_force_terms)(const wcsph_force_ctx *ctx, size_t n, const uint32_t *SPH_
     const uint8_t *SPH_RESTRICT wall = ctx->wall;
     const double wcg = ctx->wcg, wih = ctx->wih, dhc = ctx->dhc, hyd = ctx->hyd;
     const double ach = ctx->ach, h2 = ctx->h2;
-    const int use_visc = ctx->use_visc, cont = ctx->cont;
     const double vi0 = vi[0], vi1 = vi[1], vi2 = vi[DIM - 1];
     const double fe0 = ctx->fext[0], fe1 = ctx->fext[1], fe2 = ctx->fext[DIM - 1];
     for (size_t q = 0; q < n; q++) {
@@ -51,22 +52,49 @@ NB(wcsph_force_terms)(const wcsph_force_ctx *ctx, size_t n, const uint32_t *SPH_
             if (DIM == 3)
                 gdx -= fe2 * dx2;
             const double dd = phys_delta_diffusion(dhc, vol[j], rhoi, rho[j], hyd * gdx, dwr);
-            td[q] = wall && wall[j] ? -0.0 : dd;
+            td[q] = walls && wall[j] ? -0.0 : dd;
         }
-        if (!fi)
-            continue;
-        double pij = 0.0;
-        if (use_visc) { /* phys_monaghan_pi without its branch: the same value */
-            const double mu = vdx / (r2 + 0.01 * h2);
-            const double pa = -ach * mu / (0.5 * (rhoi + rho[j]));
-            pij = vdx >= 0.0 ? 0.0 : pa;
+        if (fi) {
+            double pij = 0.0;
+            if (visc) { /* phys_monaghan_pi without its branch: the same value */
+                const double mu = vdx / (r2 + 0.01 * h2);
+                const double pa = -ach * mu / (0.5 * (rhoi + rho[j]));
+                pij = vdx >= 0.0 ? 0.0 : pa;
+            }
+            const double fa = phys_wc_accel_factor(m[j], pri, pr[j], pij, dwr);
+            t0[q] = fa * dx0;
+            t1[q] = fa * dx1;
+            if (DIM == 3)
+                t2[q] = fa * dx2;
         }
-        const double fa = phys_wc_accel_factor(m[j], pri, pr[j], pij, dwr);
-        t0[q] = fa * dx0;
-        t1[q] = fa * dx1;
-        if (DIM == 3)
-            t2[q] = fa * dx2;
     }
+}
+
+/* NB(wcsph_force_terms_body) with its switches constant, one loop each (a loop without
+ * branches, which the compiler runs across the neighbours). */
+SIMD_FN __attribute__((noinline)) static void
+NB(wcsph_force_terms)(const wcsph_force_ctx *ctx, size_t n, const uint32_t *SPH_RESTRICT idx,
+                      const double *SPH_RESTRICT r2s, const double *SPH_RESTRICT d0s,
+                      const double *SPH_RESTRICT d1s, const double *SPH_RESTRICT d2s,
+                      const double *vi, double pri, double rhoi, int fi, int diff,
+                      double *SPH_RESTRICT tc, double *SPH_RESTRICT td, double *SPH_RESTRICT t0,
+                      double *SPH_RESTRICT t1, double *SPH_RESTRICT t2)
+{
+#define WC_TERMS(FI, CONT, DIFF, WALLS, VISC)                                                    \
+    NB(wcsph_force_terms_body)(ctx, n, idx, r2s, d0s, d1s, d2s, vi, pri, rhoi, FI, CONT, DIFF,  \
+                               WALLS, VISC, tc, td, t0, t1, t2)
+    const int cont = ctx->cont, visc = ctx->use_visc, walls = ctx->wall != NULL;
+    if (!fi) /* a dynamic wall: its continuity rate only */
+        WC_TERMS(0, 1, 0, 0, 0);
+    else if (!cont)
+        visc ? WC_TERMS(1, 0, 0, 0, 1) : WC_TERMS(1, 0, 0, 0, 0);
+    else if (!diff)
+        visc ? WC_TERMS(1, 1, 0, 0, 1) : WC_TERMS(1, 1, 0, 0, 0);
+    else if (walls)
+        visc ? WC_TERMS(1, 1, 1, 1, 1) : WC_TERMS(1, 1, 1, 1, 0);
+    else
+        visc ? WC_TERMS(1, 1, 1, 0, 1) : WC_TERMS(1, 1, 1, 0, 0);
+#undef WC_TERMS
 }
 
 /* The sums of the force terms in neighbour order, each from +0 (dr: the continuity term,
