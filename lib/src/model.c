@@ -304,7 +304,7 @@ sph_status model_register_fields(sph_sim *sim)
               * continuity kick (physics/neighbours.h), or one unused word */
              (sim->mask_words =
                   sim->model.summation ? NBR_MASK_WORDS
-                  : sim->model.kick    ? nbr_mask_words_for(dim, sim->model.support, sc->spacing)
+                  : sim->model.kick    ? nbr_mask_words_for(dim, sim->grid.size, sc->spacing)
                                        : 1) > 0 &&
              add_field(sim, &sim->f.nmask, "neighbour_mask", "1", FIELD_I64, sim->mask_words, 0);
     if (ok && sim->model.walls) /* always written: a reader must tell walls from fluid */

@@ -37,17 +37,18 @@ extern "C" {
  * particle): wider cells take the test. */
 #define NBR_MASK_WORDS_MAX 16
 
-/* The force pass's mask width for a lattice of the given spacing: the candidates of a cell
- * fill (2 CELLS_REACH + 1) cells of support / CELLS_REACH per axis, (2.5 support /
- * spacing)^dim particles at the lattice's density, with a quarter more room for a cell
- * that holds more (compression, the lattice's phase against the grid); at least
- * NBR_MASK_WORDS, at most NBR_MASK_WORDS_MAX. */
-static inline int nbr_mask_words_for(int dim, double support, double spacing)
+/* The force pass's mask width for a lattice of the given spacing on cells of edge size[]:
+ * a cell's candidates fill 2 CELLS_REACH + 1 cells per axis, (5 size / spacing) particles
+ * per axis at the lattice's density, with a quarter more room for a cell that holds more
+ * (compression, the lattice's phase against the grid); at least NBR_MASK_WORDS, at most
+ * NBR_MASK_WORDS_MAX. */
+static inline int nbr_mask_words_for(int dim, const double size[3], double spacing)
 {
     if (!(spacing > 0.0)) /* particles from a file: no lattice to count on */
         return NBR_MASK_WORDS;
-    const double side = (2 * CELLS_REACH + 1) * support / CELLS_REACH / spacing;
-    double cand = 1.25 * side * side * (dim == 3 ? side : 1.0);
+    double cand = 1.25;
+    for (int a = 0; a < dim; a++)
+        cand *= (2 * CELLS_REACH + 1) * size[a] / spacing;
     if (!(cand < 64.0 * NBR_MASK_WORDS_MAX)) /* NaN too */
         return NBR_MASK_WORDS_MAX;
     const int w = (int)((size_t)cand / 64 + 1);
