@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -16,6 +17,7 @@
 #endif
 
 #include "integrators/bounded.h"
+#include "integrators/integrator.h"
 #include "schemes/eos_energy.h"
 #include "test_sim.h"
 #include "test_util.h"
@@ -218,6 +220,82 @@ TEST(EnergyBoundTotal, NeverAboveTheBoundWhereTheMechanicalBoundLetsItRiseWcsph)
     const double total = largest_rise("wcsph", "total", 8e-3, &steps);
     EXPECT_EQ(steps, 50);
     EXPECT_LE(total, 1e-12);
+}
+
+// The coupled search's shortcuts (docs/METHOD.md (3.4.7)) on the graphics stress scene:
+// guess = 1 / 0 tries the first guess or not, reuse = false makes every pass sum the density.
+// Returns the largest step-on-step rise as largest_rise does; *tried, *taken the guess's
+// counts; *state the state at the end and the logged total of every step.
+double rise_with(int guess, bool reuse, double dt, long *steps, long *tried, long *taken,
+                 std::vector<double> *state)
+{
+    Sim s;
+    EXPECT_EQ(s.start(collide_scene("graphics", "total", dt)), SPH_OK) << sph_sim_error(s.sim);
+    sph_sim *sim = s.sim;
+    EXPECT_GE(sim->f.rho_at, 0) << "the scene has no particle that enters or leaves";
+    if (!reuse)
+        sim->f.rho_at = -1;
+    energy_bounded_guess(sim, guess, nullptr, nullptr);
+    double worst = -INFINITY, e0 = total_energy(s, true);
+    *steps = 0;
+    state->clear();
+    while (!sph_sim_done(sim)) {
+        if (sph_sim_step(sim) != SPH_OK)
+            break;
+        EXPECT_EQ(sim->stats.wall_loss, 0.0) << "a wall acted at step " << *steps;
+        const double e1 = total_energy(s, true);
+        worst = std::max(worst, (e1 - e0 - sim->stats.forced_work) / std::fabs(e0));
+        e0 = e1;
+        state->push_back(sim->energy.total);
+        ++*steps;
+    }
+    energy_bounded_guess(sim, -1, tried, taken);
+    const size_t n = sim->reg.n, dim = (size_t)sim->sc.dim;
+    for (int f : {sim->f.pos, sim->f.vel, sim->f.rho, sim->f.alpha}) {
+        const double *d = s.field<double>(f);
+        const size_t c = (f == sim->f.pos || f == sim->f.vel) ? dim : 1;
+        state->insert(state->end(), d, d + n * c);
+    }
+    return worst;
+}
+
+TEST(EnergyBoundTotal, CoupledFirstGuessIsTakenAndEveryStepStaysWithinTheBound)
+{
+    for (double dt : {8e-3, 4e-3}) {
+        long steps = 0, tried = 0, taken = 0;
+        std::vector<double> with, without;
+        // With the guess: tried on every step after the first (which has no last density),
+        // taken on some, and the total energy (brute-force density) never above the bound.
+        const double r1 = rise_with(1, true, dt, &steps, &tried, &taken, &with);
+        EXPECT_EQ(tried, steps - 1) << dt;
+        EXPECT_GT(taken, 0) << dt;
+        std::printf("dt %g: guess taken on %ld of %ld steps\n", dt, taken, steps);
+        EXPECT_LE(r1, 1e-12) << dt;
+        // Without it: the full search on every step, within the bound too, and a different
+        // run (the guess picks other alphas than the search would).
+        const double r0 = rise_with(0, true, dt, &steps, &tried, &taken, &without);
+        EXPECT_EQ(tried, 0) << dt;
+        EXPECT_LE(r0, 1e-12) << dt;
+        ASSERT_EQ(with.size(), without.size());
+        EXPECT_NE(std::memcmp(with.data(), without.data(), with.size() * sizeof(double)), 0);
+    }
+}
+
+TEST(EnergyBoundTotal, ReusedDensityIsBitIdenticalToSummingItAgain)
+{
+    // The observation after the step and the next step's rates sum the density at the
+    // positions the search verified (no wall acts here): reusing it must change nothing.
+    for (int guess : {1, 0}) {
+        long steps = 0, tried = 0, taken = 0;
+        std::vector<double> a, b;
+        const double ra = rise_with(guess, true, 8e-3, &steps, &tried, &taken, &a);
+        const double rb = rise_with(guess, false, 8e-3, &steps, &tried, &taken, &b);
+        EXPECT_EQ(steps, 50);
+        EXPECT_LE(ra, 1e-12);
+        EXPECT_EQ(ra, rb);
+        ASSERT_EQ(a.size(), b.size());
+        EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0) << guess;
+    }
 }
 
 // The state after `steps` steps with `threads` threads, in the (cell, id) order of the step.

@@ -71,6 +71,9 @@ typedef struct particle_fields {
     int rho_grad, shift, shift_normal, shift_lambda;
     int shift_speed; /* scheme.shifting_speed local: the shift's speed scale of the step */
     int tvf_accel;   /* scheme.transport_velocity: the background-pressure acceleration */
+    /* density reuse (step/rates.c): each particle's position when its summed density was
+     * last computed, then 1 once computed (dim + 1 components); -1: every pass sums */
+    int rho_at;
 } particle_fields;
 
 /* What the scene runs, chosen once at init. */

@@ -38,6 +38,11 @@ typedef struct bounded_data {
     /* total bound with a summed density (the coupled search): the step's start and the
      * per-particle (mechanical) alphas the global scale starts from; -1 otherwise */
     int x0, v0, alpha_mech, alpha_ref, comp0;
+    /* the coupled search's first guess: each particle's summed density at the last step's
+     * start (restart state; 0 before the first step), and whether the guess is tried */
+    int rho_prev;
+    int guess;
+    long guess_tried, guess_taken; /* steps that tried the guess, and took it (tests) */
 } bounded_data;
 
 static sph_status hand_on_scan(sph_sim *sim, const int64_t *dfix, int64_t *carry, size_t n,
@@ -89,6 +94,23 @@ static double e_now_of(const sph_sim *sim, size_t i, double m, double hgt, const
     return e;
 }
 
+/* The coupled search's speed cap (docs/METHOD.md (3.4.7)): a candidate's particle moves at
+ * most half as fast as the scene's failure checks allow, checks.step_distance h / dt and
+ * checks.speed_factor times the expected top speed (INFINITY when both are off). Scaling a
+ * velocity down removes kinetic energy only; the candidate's total energy, with the density
+ * at its positions, is evaluated as for any other. */
+static double coupled_speed_cap(const sph_sim *sim, double dt)
+{
+    const scene *sc = &sim->sc;
+    double cap = INFINITY;
+    if (sc->check_step_distance > 0.0 && dt > 0.0)
+        cap = sc->check_step_distance * sim->model.kd.h / dt;
+    const double vtop = sc->check_speed_factor * sc->expected_speed;
+    if (vtop > 0.0 && vtop < cap)
+        cap = vtop;
+    return 0.5 * cap;
+}
+
 /* The coupled search's candidate of global scale s in [-1, 1]: alpha_i = alpha_m,i +
  * s (alpha_r,i - alpha_m,i) for s >= 0, (1 + s) alpha_m,i below; v = u + alpha w,
  * x = x0 + dt v (alpha_m the mechanical alphas, alpha_r the refined ones). */
@@ -106,17 +128,25 @@ static void coupled_apply(sph_sim *sim, double dt, double s)
     double *alpha = fields_data(r, sim->f.alpha);
     const uint8_t *wall = sim->f.wall >= 0 ? fields_data(r, sim->f.wall) : NULL;
     const double eps = sim->sc.xsph_eps;
+    const double vcap = coupled_speed_cap(sim, dt), vcap2 = vcap * vcap;
 #pragma omp parallel for schedule(static) if(n >= SPH_PAR_MIN)
     for (size_t i = 0; i < n; i++) {
         if (wall && wall[i])
             continue;
         const double al = s >= 0.0 ? am[i] + s * (ar[i] - am[i]) : (1.0 + s) * am[i];
         alpha[i] = al;
+        double vv = 0.0;
         for (int k = 0; k < dim; k++) {
             size_t q = i * (size_t)dim + (size_t)k;
             const double u = v0[q] + dt * sim->model.fext[k];
             const double w = dt * a[q] - (xs ? eps * xs[q] : 0.0);
             v[q] = u + al * w;
+            vv += v[q] * v[q];
+        }
+        const double lam = vv > vcap2 ? vcap / sqrt(vv) : 1.0; /* the speed cap */
+        for (int k = 0; k < dim; k++) {
+            size_t q = i * (size_t)dim + (size_t)k;
+            v[q] *= lam;
             x[q] = x0[q] + dt * v[q];
         }
     }
@@ -198,7 +228,7 @@ static double coupled_scale_velocity(sph_sim *sim, double b, double e_lo)
  * mechanical candidate, each particle's budget is credited with the compressive energy it
  * releases there, m phi(rho^t) - m phi(rho^A) (charged with what it stores), the hand-on
  * scan runs again, and alpha_r,i is the quadratic rule's alpha for that budget. */
-static sph_status coupled_refine(sph_sim *sim, double dt)
+static sph_status coupled_refine(sph_sim *sim, double dt, const double *rho_a)
 {
     const int dim = sim->sc.dim;
     fields_registry *r = &sim->reg;
@@ -207,7 +237,7 @@ static sph_status coupled_refine(sph_sim *sim, double dt)
     const double *x0 = fields_data(r, bd->x0), *v0 = fields_data(r, bd->v0);
     const double *a = fields_data(r, sim->f.acc), *m = fields_data(r, sim->f.mass);
     const double *xs = sim->model.xsph ? fields_data(r, sim->f.xsph) : NULL;
-    const double *rho = fields_data(r, sim->f.rho), *c0 = fields_data(r, bd->comp0);
+    const double *c0 = fields_data(r, bd->comp0);
     double *ar = fields_data(r, bd->alpha_ref), *budget = fields_data(r, bd->budget);
     int64_t *dfix = fields_data(r, bd->fixed), *carry = fields_data(r, bd->carry);
     const uint8_t *wall = sim->f.wall >= 0 ? fields_data(r, sim->f.wall) : NULL;
@@ -229,10 +259,12 @@ static sph_status coupled_refine(sph_sim *sim, double dt)
             vv += v0[q] * v0[q];
         }
         bounded_quad qd = bounded_energy_quad(dim, m[i], g, z, hgt, dt, u, wv);
-        qd.qc += energy_compressive(sim, m[i], rho[i]); /* rho^A, fixed in the refinement */
+        /* rho^A, fixed in the refinement (rho_a may be ar itself: read before written) */
+        const double ca = energy_compressive(sim, m[i], rho_a[i]);
+        qd.qc += ca;
         budget[i] = m[i] * g * hgt + 0.5 * m[i] * vv + m[i] * work + c0[i];
         dfix[i] = bounded_to_fixed_floor(sc, budget[i] - bounded_eval(qd, 1.0));
-        ar[i] = energy_compressive(sim, m[i], rho[i]); /* kept for pass 2 below */
+        ar[i] = ca; /* kept for pass 2 below */
     }
     int64_t left = 0;
     sph_status st = hand_on_scan(sim, dfix, carry, n, &left);
@@ -271,9 +303,45 @@ static sph_status coupled_search(sph_sim *sim, double dt, double b, double *e_ou
 {
     double lo = 1.0, hi = 1.0, e_lo = 0.0, e_a = 0.0, last;
     sph_status st;
+    bounded_data *bd = sim->integ_data;
+    {
+        /* The first guess (docs/METHOD.md (3.4.7)): the refinement from the density
+         * extrapolated over the last step, rho^A ~ 2 rho^t - rho^(t-1) (no pass), taken when
+         * its own summed density puts its total energy within b; else the search below.
+         * rho^t is kept for the next step's guess, whether this one tries or not. */
+        fields_registry *r = &sim->reg;
+        const size_t n = r->n;
+        const double *rho = fields_data(r, sim->f.rho);
+        double *rp = fields_data(r, bd->rho_prev), *est = fields_data(r, bd->alpha_ref);
+        int64_t missing = 0;
+#pragma omp parallel for schedule(static) reduction(+ : missing) if(n >= SPH_PAR_MIN)
+        for (size_t i = 0; i < n; i++) {
+            double e = 2.0 * rho[i] - rp[i];
+            /* within a factor 2 of rho^t (phi needs rho > 0) */
+            e = e < 0.5 * rho[i] ? 0.5 * rho[i] : (e > 2.0 * rho[i] ? 2.0 * rho[i] : e);
+            est[i] = e;
+            missing += !(rp[i] > 0.0);
+            rp[i] = rho[i];
+        }
+        /* every rank tries, or none (a particle without a last density: the first step) */
+        if (comm_sum_l(missing) == 0 && bd->guess) {
+            bd->guess_tried++;
+            if ((st = coupled_refine(sim, dt, est)) != SPH_OK)
+                return st;
+            coupled_apply(sim, dt, 1.0);
+            if ((st = coupled_energy(sim, &e_lo)) != SPH_OK)
+                return st;
+            if (e_lo <= b) {
+                bd->guess_taken++;
+                *e_out = e_lo;
+                return SPH_OK;
+            }
+        }
+    }
     /* s = 0, the mechanical candidate: its density drives the refinement */
     coupled_apply(sim, dt, 0.0);
-    if ((st = coupled_energy(sim, &e_a)) != SPH_OK || (st = coupled_refine(sim, dt)) != SPH_OK)
+    if ((st = coupled_energy(sim, &e_a)) != SPH_OK ||
+        (st = coupled_refine(sim, dt, fields_data(&sim->reg, sim->f.rho))) != SPH_OK)
         return st;
     coupled_apply(sim, dt, 1.0); /* s = 1, the refined candidate */
     last = 1.0;
@@ -560,7 +628,8 @@ static sph_status bounded_step(sph_sim *sim, double dt)
                 v[q] *= lam;
         }
     }
-    sim->stats.bound_excess = exact_sum(excess, n);
+    if (!coupled) /* the coupled search's own excess replaces it */
+        sim->stats.bound_excess = exact_sum(excess, n);
     sim->stats.infeasible = infeasible;
     sim->stats.alpha_clamped = clamped;
     if (coupled) {
@@ -608,7 +677,7 @@ static int bounded_register(sph_sim *sim)
     bd->budget = fields_add(r, "energy_budget", "J", FIELD_F64, 1, FIELD_SORT);
     bd->fixed = fields_add(r, "bounded_fixed", "1", FIELD_I64, 1, FIELD_SORT);
     bd->carry = fields_add(r, "bounded_carry", "1", FIELD_I64, 1, FIELD_SORT);
-    bd->x0 = bd->v0 = bd->alpha_mech = bd->alpha_ref = bd->comp0 = -1;
+    bd->x0 = bd->v0 = bd->alpha_mech = bd->alpha_ref = bd->comp0 = bd->rho_prev = -1;
     if (energy_bound_of(sim) == ENERGY_BOUND_COMPRESSIVE && !sim->model.continuity) {
         const int dim = sim->sc.dim;
         bd->x0 = fields_add(r, "bounded_x0", "m", FIELD_F64, dim, FIELD_SORT);
@@ -618,6 +687,21 @@ static int bounded_register(sph_sim *sim)
         bd->comp0 = fields_add(r, "bounded_compressive0", "J", FIELD_F64, 1, FIELD_SORT);
         if (bd->x0 < 0 || bd->v0 < 0 || bd->alpha_mech < 0 || bd->alpha_ref < 0 || bd->comp0 < 0)
             return 0;
+        /* The search sums the density of its chosen candidate, the end-of-step observation
+         * and the next step's rates sum it again at the same positions unless the walls
+         * moved a particle: the passes reuse it (step/rates.c). Not with particles that
+         * enter or leave (a leaving neighbour changes a density without moving anyone). */
+        bd->rho_prev = fields_add(r, "bounded_rho_prev", "kg/m^3", FIELD_F64, 1,
+                                  FIELD_SORT | FIELD_RESTART);
+        bd->guess = 1;
+        if (bd->rho_prev < 0)
+            return 0;
+        const scene *sc = &sim->sc;
+        if (sc->ninlets == 0 && sc->noutlets == 0 && sc->nemitters == 0 && !sim->model.adami) {
+            sim->f.rho_at = fields_add(r, "density_positions", "m", FIELD_F64, dim + 1, FIELD_SORT);
+            if (sim->f.rho_at < 0)
+                return 0;
+        }
     }
     return sim->f.alpha >= 0 && bd->budget >= 0 && bd->fixed >= 0 && bd->carry >= 0;
 }
@@ -671,4 +755,17 @@ int energy_bounded_budget_field(const sph_sim *sim)
 {
     return sim->integ == &integrator_energy_bounded ? ((const bounded_data *)sim->integ_data)->budget
                                                     : -1;
+}
+
+void energy_bounded_guess(sph_sim *sim, int on, long *tried, long *taken)
+{
+    if (sim->integ != &integrator_energy_bounded)
+        return;
+    bounded_data *bd = sim->integ_data;
+    if (on >= 0)
+        bd->guess = on && bd->rho_prev >= 0;
+    if (tried)
+        *tried = bd->guess_tried;
+    if (taken)
+        *taken = bd->guess_taken;
 }

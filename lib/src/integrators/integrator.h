@@ -52,6 +52,9 @@ sph_status integrator_step(sph_sim *sim);
 /* The energy-bounded integrator's per-particle budget field of the last step (tests and
  * diagnostics), -1 under any other integrator. */
 int energy_bounded_budget_field(const sph_sim *sim);
+/* The total bound's coupled search, for tests: on = 1 / 0 tries its first guess or not
+ * (-1 leaves it); *tried, *taken (either may be NULL) the steps that tried it and took it. */
+void energy_bounded_guess(sph_sim *sim, int on, long *tried, long *taken);
 
 #ifdef __cplusplus
 }

@@ -55,11 +55,15 @@ void energy_observe(sph_sim *sim)
      * again, and what the walls' put-back changed of the compressive energy joins their
      * logged loss (it is theirs, like the potential energy of the put-back). */
     const int resum = energy_bound_of(sim) == ENERGY_BOUND_COMPRESSIVE && sim->model.summation;
-    double wall_compressive = 0.0;
+    double wall_compressive = 0.0, after = 0.0;
+    int have_after = 0; /* the compressive energy at the step's end, summed once */
     if (resum) {
         const double before = compressive_sum(sim);
-        if (rates_density_only(sim) == SPH_OK)
-            wall_compressive = before - compressive_sum(sim);
+        if (rates_density_only(sim) == SPH_OK) {
+            after = compressive_sum(sim);
+            have_after = 1;
+            wall_compressive = before - after;
+        }
     }
     fields_registry *r = &sim->reg;
     const size_t n = r->n;
@@ -94,7 +98,7 @@ void energy_observe(sph_sim *sim)
             buf[i] = m[i] * ie[i];
         e->internal = exact_sum(buf, n);
     } else if (energy_bound_of(sim) == ENERGY_BOUND_COMPRESSIVE) {
-        e->internal = compressive_sum(sim);
+        e->internal = have_after ? after : compressive_sum(sim);
     }
     e->total = e->kinetic + e->potential + e->internal;
     sim->n_global = (size_t)comm_sum_l((int64_t)n);

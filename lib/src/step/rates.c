@@ -6,6 +6,8 @@
 #include "schemes/scheme.h"
 #include "step/moving.h"
 
+#include <string.h>
+
 /* Sort + bin, then (with several ranks) migration, load balance and the halo. */
 static sph_status prepare(sph_sim *sim)
 {
@@ -65,16 +67,56 @@ static sph_status agree_passes(sph_sim *sim)
                       &sim->err);
 }
 
+/* Density reuse (f.rho_at >= 0, set up by an integrator that sums the density of the same
+ * positions more than once). The summed density depends on the positions (with the masses
+ * and the kernel, fixed in such runs) alone: when no owned particle of any rank has moved,
+ * bit for bit, since its density was last summed, the pass would give the same values in
+ * the same order, and it is skipped. A particle never summed (new, restored) does not
+ * match. Collective; checked on the owned particles before the sort. */
+static int density_reusable(sph_sim *sim)
+{
+    if (sim->f.rho_at < 0 || !sim->model.summation)
+        return 0;
+    const fields_registry *r = &sim->reg;
+    const size_t n = r->n, dim = (size_t)sim->sc.dim;
+    const double *x = fields_data(r, sim->f.pos), *at = fields_data(r, sim->f.rho_at);
+    int64_t moved = 0;
+    for (size_t i = 0; i < n && !moved; i++) {
+        const double *a = at + i * (dim + 1);
+        moved = a[dim] != 1.0 || memcmp(a, x + i * dim, dim * sizeof *x) != 0;
+    }
+    return comm_sum_l(moved) == 0;
+}
+
+/* After a summation: the positions the densities belong to (halo copies included). */
+static void density_mark(sph_sim *sim)
+{
+    if (sim->f.rho_at < 0)
+        return;
+    const fields_registry *r = &sim->reg;
+    const size_t n = r->n, dim = (size_t)sim->sc.dim;
+    const double *x = fields_data(r, sim->f.pos);
+    double *at = fields_data(r, sim->f.rho_at);
+#pragma omp parallel for schedule(static) if(n >= SPH_PAR_MIN)
+    for (size_t i = 0; i < n; i++) {
+        memcpy(at + i * (dim + 1), x + i * dim, dim * sizeof *x);
+        at[i * (dim + 1) + dim] = 1.0;
+    }
+}
+
 /* Density and pressure of the owned particles, and their halo copies refreshed. */
 static sph_status density_stage(sph_sim *sim)
 {
+    const int reuse = density_reusable(sim);
     sph_status st = prepare(sim);
     if (st != SPH_OK)
         return st;
     double t1 = now_seconds();
-    sim->mask_valid = 0;
-    if (sim->model.summation)
+    sim->mask_valid = 0; /* a reused density's masks are not kept: the later passes test */
+    if (sim->model.summation && !reuse) {
         density_summation(sim);
+        density_mark(sim);
+    }
     sim->scheme->eos(sim);
     double t2 = now_seconds();
     sim->timer[SIM_T_DENSITY] += t2 - t1;
