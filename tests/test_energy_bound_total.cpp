@@ -298,6 +298,45 @@ TEST(EnergyBoundTotal, ReusedDensityIsBitIdenticalToSummingItAgain)
     }
 }
 
+TEST(EnergyBoundTotal, SpeedCapHoldsEveryParticleBelowHalfTheChecksLimitAndTheBound)
+{
+    // The collision at a step 2.5 times the stress's, with a step-distance check of 1 h: the
+    // blocks' 3 m/s and what the compression releases exceed the cap, half the check's
+    // 0.1 m / 0.02 s. The coupled search caps every speed there, and the total energy
+    // (brute-force density) still never rises above the bound.
+    const double dt = 0.02;
+    std::string text = collide_scene("graphics", "total", dt);
+    text += "checks: {step_distance: 1, speed_factor: 1000, energy_factor: 0}\n";
+    Sim s;
+    ASSERT_EQ(s.start(text), SPH_OK) << sph_sim_error(s.sim);
+    sph_sim *sim = s.sim;
+    const double cap = 0.5 * 1.0 * sim->model.kd.h / dt; // speed_factor 1000: far above
+    ASSERT_LT(cap, 0.5 * 1000.0 * sim->sc.expected_speed);
+    const size_t n = sim->reg.n;
+    const int dim = sim->sc.dim;
+    double e0 = total_energy(s, true), worst_rise = -INFINITY, top = 0.0;
+    long steps = 0;
+    while (!sph_sim_done(sim)) {
+        ASSERT_EQ(sph_sim_step(sim), SPH_OK) << sph_sim_error(sim);
+        ASSERT_EQ(sim->stats.wall_loss, 0.0) << "a wall acted at step " << steps;
+        const double *v = s.field<double>(sim->f.vel);
+        for (size_t i = 0; i < n; i++) {
+            double vv = 0.0;
+            for (int k = 0; k < dim; k++)
+                vv += v[i * dim + k] * v[i * dim + k];
+            top = std::max(top, std::sqrt(vv));
+        }
+        const double e1 = total_energy(s, true);
+        worst_rise = std::max(worst_rise, (e1 - e0 - sim->stats.forced_work) / std::fabs(e0));
+        e0 = e1;
+        steps++;
+    }
+    EXPECT_EQ(steps, 20);
+    EXPECT_LE(top, cap * (1.0 + 1e-12));
+    EXPECT_GT(top, 0.99 * cap) << "the cap must act in this run";
+    EXPECT_LE(worst_rise, 1e-12);
+}
+
 // The state after `steps` steps with `threads` threads, in the (cell, id) order of the step.
 std::vector<double> state_after(const std::string &text, int threads, int steps)
 {
