@@ -112,7 +112,8 @@ static double coupled_speed_cap(const sph_sim *sim, double dt)
 }
 
 /* The coupled search's candidate of global scale s in [-1, 1]: alpha_i = alpha_m,i +
- * s (alpha_r,i - alpha_m,i) for s >= 0, (1 + s) alpha_m,i below; v = u + alpha w,
+ * s (alpha_r,i - alpha_m,i) for s in [0, 1) (alpha_r,i itself at s = 1, so that the first
+ * guess needs no alpha_m), (1 + s) alpha_m,i below; v = u + alpha w,
  * x = x0 + dt v (alpha_m the mechanical alphas, alpha_r the refined ones). */
 static void coupled_apply(sph_sim *sim, double dt, double s)
 {
@@ -133,7 +134,9 @@ static void coupled_apply(sph_sim *sim, double dt, double s)
     for (size_t i = 0; i < n; i++) {
         if (wall && wall[i])
             continue;
-        const double al = s >= 0.0 ? am[i] + s * (ar[i] - am[i]) : (1.0 + s) * am[i];
+        const double al = s >= 1.0   ? ar[i]
+                          : s >= 0.0 ? am[i] + s * (ar[i] - am[i])
+                                     : (1.0 + s) * am[i];
         alpha[i] = al;
         double vv = 0.0;
         for (int k = 0; k < dim; k++) {

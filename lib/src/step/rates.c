@@ -108,11 +108,15 @@ static void density_mark(sph_sim *sim)
 static sph_status density_stage(sph_sim *sim)
 {
     const int reuse = density_reusable(sim);
-    sph_status st = prepare(sim);
+    /* One rank without periodic images: nothing moved, so the sort, the cells and the
+     * neighbour masks of the last summation stand as they are. */
+    const int keep = reuse && sim->dc.nranks == 1 && sim->sc.nperiodic == 0;
+    sph_status st = keep ? SPH_OK : prepare(sim);
     if (st != SPH_OK)
         return st;
     double t1 = now_seconds();
-    sim->mask_valid = 0; /* a reused density's masks are not kept: the later passes test */
+    /* a reused density's masks are kept only where the rows and cells are */
+    sim->mask_valid = keep;
     if (sim->model.summation && !reuse) {
         density_summation(sim);
         density_mark(sim);
