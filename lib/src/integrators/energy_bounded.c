@@ -306,41 +306,6 @@ static sph_status coupled_search(sph_sim *sim, double dt, double b, double *e_ou
 {
     double lo = 1.0, hi = 1.0, e_lo = 0.0, e_a = 0.0, last;
     sph_status st;
-    bounded_data *bd = sim->integ_data;
-    {
-        /* The first guess (docs/METHOD.md (3.4.7)): the refinement from the density
-         * extrapolated over the last step, rho^A ~ 2 rho^t - rho^(t-1) (no pass), taken when
-         * its own summed density puts its total energy within b; else the search below.
-         * rho^t is kept for the next step's guess, whether this one tries or not. */
-        fields_registry *r = &sim->reg;
-        const size_t n = r->n;
-        const double *rho = fields_data(r, sim->f.rho);
-        double *rp = fields_data(r, bd->rho_prev), *est = fields_data(r, bd->alpha_ref);
-        int64_t missing = 0;
-#pragma omp parallel for schedule(static) reduction(+ : missing) if(n >= SPH_PAR_MIN)
-        for (size_t i = 0; i < n; i++) {
-            double e = 2.0 * rho[i] - rp[i];
-            /* within a factor 2 of rho^t (phi needs rho > 0) */
-            e = e < 0.5 * rho[i] ? 0.5 * rho[i] : (e > 2.0 * rho[i] ? 2.0 * rho[i] : e);
-            est[i] = e;
-            missing += !(rp[i] > 0.0);
-            rp[i] = rho[i];
-        }
-        /* every rank tries, or none (a particle without a last density: the first step) */
-        if (comm_sum_l(missing) == 0 && bd->guess) {
-            bd->guess_tried++;
-            if ((st = coupled_refine(sim, dt, est)) != SPH_OK)
-                return st;
-            coupled_apply(sim, dt, 1.0);
-            if ((st = coupled_energy(sim, &e_lo)) != SPH_OK)
-                return st;
-            if (e_lo <= b) {
-                bd->guess_taken++;
-                *e_out = e_lo;
-                return SPH_OK;
-            }
-        }
-    }
     /* s = 0, the mechanical candidate: its density drives the refinement */
     coupled_apply(sim, dt, 0.0);
     if ((st = coupled_energy(sim, &e_a)) != SPH_OK ||
@@ -424,6 +389,103 @@ static sph_status coupled_search(sph_sim *sim, double dt, double b, double *e_ou
     return SPH_OK;
 }
 
+/* The coupled search's first guess (docs/METHOD.md (3.4.7)), before the mechanical alphas:
+ * the refinement from the density extrapolated over the last step, rho^A ~ 2 rho^t -
+ * rho^(t-1) (no pass), taken when its own summed density puts the total energy within the
+ * total budget. rho^t is kept for the next step's guess, tried or not. *taken = 1: the step
+ * is done (the candidate, its density, the step's statistics); 0: x, v and rho are the
+ * step's start again, in the order the guess's density pass left (the full step follows).
+ * Collective. */
+static sph_status coupled_guess(sph_sim *sim, double dt, int *taken)
+{
+    *taken = 0;
+    fields_registry *r = &sim->reg;
+    bounded_data *bd = sim->integ_data;
+    size_t n = r->n;
+    const int dim = sim->sc.dim;
+    int64_t missing = 0;
+    {
+        const double *rho = fields_data(r, sim->f.rho);
+        double *rp = fields_data(r, bd->rho_prev), *est = fields_data(r, bd->alpha_ref);
+#pragma omp parallel for schedule(static) reduction(+ : missing) if(n >= SPH_PAR_MIN)
+        for (size_t i = 0; i < n; i++) {
+            double e = 2.0 * rho[i] - rp[i];
+            /* within a factor 2 of rho^t (phi needs rho > 0) */
+            e = e < 0.5 * rho[i] ? 0.5 * rho[i] : (e > 2.0 * rho[i] ? 2.0 * rho[i] : e);
+            est[i] = e;
+            missing += !(rp[i] > 0.0);
+            rp[i] = rho[i];
+        }
+    }
+    /* every rank tries, or none (a particle without a last density: the first step) */
+    if (comm_sum_l(missing) != 0 || !bd->guess)
+        return SPH_OK;
+    /* The step's start, its compressive energies and the total budget, as bounded_step's
+     * pass 1 sums them: B = sum (E_i^t + W_i) + m phi(rho_i^t). */
+    double b = 0.0;
+    {
+        const double *x = fields_data(r, sim->f.pos), *v = fields_data(r, sim->f.vel);
+        const double *m = fields_data(r, sim->f.mass), *rho = fields_data(r, sim->f.rho);
+        double *x0 = fields_data(r, bd->x0), *v0 = fields_data(r, bd->v0);
+        double *c0 = fields_data(r, bd->comp0), *buf = r->scratch;
+        const uint8_t *wall = sim->f.wall >= 0 ? fields_data(r, sim->f.wall) : NULL;
+        memcpy(x0, x, n * (size_t)dim * sizeof *x0);
+        memcpy(v0, v, n * (size_t)dim * sizeof *v0);
+#pragma omp parallel for schedule(static) if(n >= SPH_PAR_MIN)
+        for (size_t i = 0; i < n; i++) {
+            double work = 0.0;
+            for (int k = 0; k < dim; k++) {
+                const size_t q = i * (size_t)dim + (size_t)k;
+                work += sim->model.fsched[k] * dt * (v[q] + dt * sim->model.fext[k]);
+            }
+            c0[i] = wall && wall[i] ? 0.0 : energy_compressive(sim, m[i], rho[i]);
+            buf[i] = wall && wall[i] ? 0.0 : m[i] * work;
+        }
+        sim->stats.forced_work = exact_sum(buf, n);
+#pragma omp parallel for schedule(static) if(n >= SPH_PAR_MIN)
+        for (size_t i = 0; i < n; i++) {
+            double work = 0.0;
+            for (int k = 0; k < dim; k++) {
+                const size_t q = i * (size_t)dim + (size_t)k;
+                work += sim->model.fsched[k] * dt * (v[q] + dt * sim->model.fext[k]);
+            }
+            buf[i] = wall && wall[i]
+                         ? 0.0
+                         : (energy_particle(sim, i, v + i * (size_t)dim) + m[i] * work) + c0[i];
+        }
+        b = exact_sum(buf, n);
+    }
+    bd->guess_tried++;
+    sph_status st = coupled_refine(sim, dt, fields_data(r, bd->alpha_ref));
+    if (st != SPH_OK)
+        return st;
+    coupled_apply(sim, dt, 1.0);
+    double e = 0.0;
+    if ((st = coupled_energy(sim, &e)) != SPH_OK)
+        return st;
+    n = r->n; /* the pass may have migrated particles */
+    if (e <= b) {
+        bd->guess_taken++;
+        *taken = 1;
+        sim->stats.bound_excess = 0.0;
+        sim->stats.carry_left = b - e;
+        sim->stats.infeasible = 0;
+        const double *al = fields_data(r, sim->f.alpha);
+        const uint8_t *wall = sim->f.wall >= 0 ? fields_data(r, sim->f.wall) : NULL;
+        size_t cl = 0;
+        for (size_t i = 0; i < n; i++)
+            if (!(wall && wall[i]) && al[i] < 1.0 - sim->sc.alpha_clamp_tol)
+                cl++;
+        sim->stats.alpha_clamped = cl;
+        return SPH_OK;
+    }
+    /* not taken: back to the step's start (rho^t is rho_prev, just kept) */
+    memcpy(fields_data(r, sim->f.pos), fields_data(r, bd->x0), n * (size_t)dim * sizeof(double));
+    memcpy(fields_data(r, sim->f.vel), fields_data(r, bd->v0), n * (size_t)dim * sizeof(double));
+    memcpy(fields_data(r, sim->f.rho), fields_data(r, bd->rho_prev), n * sizeof(double));
+    return SPH_OK;
+}
+
 /* The hand-on scan (3.4.4): carry[i] = c_{i-1} over the global order, *left_out the carry
  * after the last particle (every carry 0 without integrator.hand_on). Collective. */
 static sph_status hand_on_scan(sph_sim *sim, const int64_t *dfix, int64_t *carry, size_t n,
@@ -466,7 +528,7 @@ static sph_status hand_on_scan(sph_sim *sim, const int64_t *dfix, int64_t *carry
  * after the last particle is not handed anywhere: it is energy the step removes, logged as
  * carry_left. Under the total bound (3.4.7) the budget and the energy after the step take
  * the internal or the compressive energy in as well. */
-static sph_status bounded_step(sph_sim *sim, double dt)
+static sph_status bounded_step_full(sph_sim *sim, double dt)
 {
     const int dim = sim->sc.dim;
     fields_registry *r = &sim->reg;
@@ -668,6 +730,21 @@ static sph_status bounded_step(sph_sim *sim, double dt)
     return SPH_OK;
 }
 
+/* The step: under the total bound with a summed density the coupled search's first guess
+ * comes first, and the mechanical alphas are computed only when it is not taken. */
+static sph_status bounded_step(sph_sim *sim, double dt)
+{
+    if (energy_bound_of(sim) == ENERGY_BOUND_COMPRESSIVE && !sim->model.continuity) {
+        int taken = 0;
+        sph_status st = coupled_guess(sim, dt, &taken);
+        if (st != SPH_OK || taken) {
+            if (st == SPH_OK)
+                update_internal_energy(sim, dt);
+            return st;
+        }
+    }
+    return bounded_step_full(sim, dt);
+}
 
 static int bounded_register(sph_sim *sim)
 {
