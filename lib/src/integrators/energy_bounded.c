@@ -15,9 +15,11 @@
  *   internal energy the scene integrates, or else the EOS's compressive energy m phi(rho).
  *   With an integrated density each particle's energy after the step depends on its own
  *   alpha only and is solved per particle; with a summed density it depends on the
- *   neighbours' moves, and one global scale of the alphas is searched by bisection on
- *   density evaluations, every candidate kept only when its total energy, evaluated, is
- *   within the total budget. The mechanical bound runs exactly the seed's arithmetic. */
+ *   neighbours' moves: a first guess (the refinement from the extrapolated density), else
+ *   one global scale of the alphas searched by bisection on density evaluations, every
+ *   candidate kept only when its total energy, evaluated, is within the total budget, and
+ *   every candidate's speeds capped at half the failure checks' limits. The mechanical
+ *   bound runs exactly the seed's arithmetic. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
