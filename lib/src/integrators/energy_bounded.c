@@ -157,6 +157,19 @@ static void coupled_apply(sph_sim *sim, double dt, double s)
     }
 }
 
+/* The step's clamped fluid particles (alpha below 1 - checks' tolerance), for the stats. */
+static void count_clamped(sph_sim *sim)
+{
+    const fields_registry *r = &sim->reg;
+    const double *al = fields_data(r, sim->f.alpha);
+    const uint8_t *wall = sim->f.wall >= 0 ? fields_data(r, sim->f.wall) : NULL;
+    size_t cl = 0;
+    for (size_t i = 0; i < r->n; i++)
+        if (!(wall && wall[i]) && al[i] < 1.0 - sim->sc.alpha_clamp_tol)
+            cl++;
+    sim->stats.alpha_clamped = cl;
+}
+
 /* The total energy of the current candidate: the density summed at its positions (a sort,
  * a density pass, under MPI the migration), then sum of kinetic + potential + m phi(rho)
  * over the fluid. Collective. */
@@ -472,13 +485,7 @@ static sph_status coupled_guess(sph_sim *sim, double dt, int *taken)
         sim->stats.bound_excess = 0.0;
         sim->stats.carry_left = b - e;
         sim->stats.infeasible = 0;
-        const double *al = fields_data(r, sim->f.alpha);
-        const uint8_t *wall = sim->f.wall >= 0 ? fields_data(r, sim->f.wall) : NULL;
-        size_t cl = 0;
-        for (size_t i = 0; i < n; i++)
-            if (!(wall && wall[i]) && al[i] < 1.0 - sim->sc.alpha_clamp_tol)
-                cl++;
-        sim->stats.alpha_clamped = cl;
+        count_clamped(sim);
         return SPH_OK;
     }
     /* not taken: back to the step's start (rho^t is rho_prev, just kept) */
@@ -709,14 +716,7 @@ static sph_status bounded_step_full(sph_sim *sim, double dt)
             return st;
         sim->stats.bound_excess = e_end > budget_total ? e_end - budget_total : 0.0;
         sim->stats.carry_left = e_end < budget_total ? budget_total - e_end : 0.0;
-        const size_t n2 = r->n;
-        const double *al2 = fields_data(r, sim->f.alpha);
-        const uint8_t *wall2 = sim->f.wall >= 0 ? fields_data(r, sim->f.wall) : NULL;
-        size_t cl = 0;
-        for (size_t i = 0; i < n2; i++)
-            if (!(wall2 && wall2[i]) && al2[i] < 1.0 - sim->sc.alpha_clamp_tol)
-                cl++;
-        sim->stats.alpha_clamped = cl;
+        count_clamped(sim);
     }
     update_internal_energy(sim, dt);
     if (sim->model.continuity) {
