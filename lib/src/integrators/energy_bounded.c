@@ -457,17 +457,11 @@ static sph_status coupled_guess(sph_sim *sim, double dt, int *taken)
             buf[i] = wall && wall[i] ? 0.0 : m[i] * work;
         }
         sim->stats.forced_work = exact_sum(buf, n);
+        /* buf[i] holds m_i x its work: the same value the budget adds */
 #pragma omp parallel for schedule(static) if(n >= SPH_PAR_MIN)
-        for (size_t i = 0; i < n; i++) {
-            double work = 0.0;
-            for (int k = 0; k < dim; k++) {
-                const size_t q = i * (size_t)dim + (size_t)k;
-                work += sim->model.fsched[k] * dt * (v[q] + dt * sim->model.fext[k]);
-            }
-            buf[i] = wall && wall[i]
-                         ? 0.0
-                         : (energy_particle(sim, i, v + i * (size_t)dim) + m[i] * work) + c0[i];
-        }
+        for (size_t i = 0; i < n; i++)
+            buf[i] = wall && wall[i] ? 0.0
+                                     : (energy_particle(sim, i, v + i * (size_t)dim) + buf[i]) + c0[i];
         b = exact_sum(buf, n);
     }
     bd->guess_tried++;
