@@ -223,15 +223,28 @@ SIMD_FN static inline size_t NB(gather_vec)(const double *SPH_RESTRICT x, uint32
 /* The force pass's list by the vector selection (NB(list_bits): r^2 > 0), its candidate
  * words kept in mk (its width at least nbr_words(cell->ncand); NULL: not kept) for a later
  * pass at the same positions and support, and the cell's candidates counted as tests. */
-SIMD_FN static inline size_t NB(select_keep)(const double *SPH_RESTRICT x, uint32_t i,
-                                             const nbr_cell *cell, double s2, uint64_t *mk,
-                                             nbr_buf *b)
+SIMD_FN static inline size_t NB(list_soa_r2)(const double *SPH_RESTRICT x, uint32_t i,
+                                             const uint64_t *bits, size_t words, nbr_buf *b,
+                                             const int have_r2);
+
+/* soa: the list by component (NB(list_soa_r2)), else NB(list_bits)'s; a constant. */
+SIMD_FN static inline size_t NB(select_keep_as)(const double *SPH_RESTRICT x, uint32_t i,
+                                                const nbr_cell *cell, double s2, uint64_t *mk,
+                                                nbr_buf *b, const int soa)
 {
     const size_t words = NB(select)(x, i, cell, s2, b);
     b->tests += cell->ncand;
     for (size_t w = 0; w < words && mk; w++)
         mk[w] = b->bits[w];
-    return NB(list_bits)(x, i, b->bits, words, b);
+    return soa ? NB(list_soa_r2)(x, i, b->bits, words, b, 1)
+               : NB(list_bits)(x, i, b->bits, words, b);
+}
+
+SIMD_FN static inline size_t NB(select_keep)(const double *SPH_RESTRICT x, uint32_t i,
+                                             const nbr_cell *cell, double s2, uint64_t *mk,
+                                             nbr_buf *b)
+{
+    return NB(select_keep_as)(x, i, cell, s2, mk, b, 0);
 }
 
 /* NB(list_bits) from the cell's candidate positions (b->cx, NB(cell_candidates) with pos),
@@ -312,9 +325,5 @@ SIMD_FN static inline size_t NB(select_keep_soa)(const double *SPH_RESTRICT x, u
                                                  const nbr_cell *cell, double s2, uint64_t *mk,
                                                  nbr_buf *b)
 {
-    const size_t words = NB(select)(x, i, cell, s2, b);
-    b->tests += cell->ncand;
-    for (size_t w = 0; w < words && mk; w++)
-        mk[w] = b->bits[w];
-    return NB(list_soa_r2)(x, i, b->bits, words, b, 1);
+    return NB(select_keep_as)(x, i, cell, s2, mk, b, 1);
 }
