@@ -39,3 +39,8 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/bench_tests.cmake)
 # The scaling model's check: halo counters of a tiny run against the lattice, the model's
 # internal consistency (bench/scaling_model.py).
 include(${CMAKE_CURRENT_SOURCE_DIR}/scaling_model_tests.cmake)
+# Every test without hwloc's GL component: under MPI (MPI_Init, mpiexec) it connects to every
+# X display it finds (:0, :1, ...), and a display that another test's Xvfb takes down
+# mid-connection ends the process with Xlib's fatal I/O error. The tests look for no GPU.
+get_property(sph_all_tests DIRECTORY PROPERTY TESTS)
+set_property(TEST ${sph_all_tests} APPEND PROPERTY ENVIRONMENT "HWLOC_COMPONENTS=-gl")

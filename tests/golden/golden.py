@@ -99,9 +99,9 @@ def hash_energy_log(path, h):
 
 def run_scene(sph, scene, out, threads, ranks, ignore=(), sets=()):
     env = dict(os.environ, OMP_NUM_THREADS=str(threads))
-    # No X display for the ranks: hwloc's GPU discovery (under mpiexec) opens $DISPLAY, and a
-    # display that goes away mid-run (another test's Xvfb) ends the job.
-    env.pop("DISPLAY", None)
+    # hwloc without its GL component: under MPI it connects to every X display it finds (:0,
+    # :1, ...), and one that another test's Xvfb takes down mid-connection ends the rank.
+    env["HWLOC_COMPONENTS"] = "-gl"
     cmd = [sph, "run", scene, "--steps", str(STEPS), "--snapshot-every", str(STEPS),
            "--out", out, "--quiet"]
     for kv in sets:

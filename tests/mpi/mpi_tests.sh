@@ -12,9 +12,9 @@ scenes="$src/drivers/scenes"
 read -r -a mpirun <<< "${SPH_MPIEXEC:-mpiexec --allow-run-as-root --oversubscribe}"
 read -r -a ranks <<< "${SPH_MPI_RANKS:-1 2 3 4}"
 export OMP_NUM_THREADS=1 OMP_WAIT_POLICY=passive
-# No X display for the ranks: hwloc's GPU discovery (under mpiexec) opens $DISPLAY, and a
-# display that goes away mid-run (another test's Xvfb) ends the job.
-unset DISPLAY
+# hwloc without its GL component: under MPI it connects to every X display it finds (:0,
+# :1, ...), and one that another test's Xvfb takes down mid-connection ends the rank.
+export HWLOC_COMPONENTS=-gl
 rm -rf "$work"; mkdir -p "$work"; cd "$work"
 
 fail() { echo "FAIL: $*" >&2; exit 1; }
