@@ -21,16 +21,18 @@ std::string scene_file(const std::string &name)
 }
 
 // The positions, velocities and densities after `steps` steps of `scene` with `sets`
-// (key, value pairs) applied, at instruction-set level `cap`; empty on failure.
+// (key, value pairs) applied, at instruction-set level `cap`, the passes by cells instead of
+// row clusters with `by_cells`; empty on failure.
 std::vector<double> run_at(int cap, const std::string &scene,
                            const std::vector<std::pair<std::string, std::string>> &sets,
-                           int steps)
+                           int steps, bool by_cells = false)
 {
     const int old = simd_set_cap(cap);
     std::vector<double> out;
     sph_sim *sim = nullptr;
     EXPECT_EQ(sph_sim_create(&sim), SPH_OK);
     const std::string text = read_file(scene_file(scene));
+    sim->clusters_off = by_cells;
     sph_status st = sph_sim_load_scene_text(sim, text.c_str(), scene.c_str());
     for (const auto &kv : sets)
         if (st == SPH_OK)
@@ -112,6 +114,37 @@ TEST(SimdPaths, WcsphScenesGiveTheSameBits)
 {
     expect_same_bits_on_every_path("spheric_test2", {{"fluid.spacing", "0.05"}}, 4);
     expect_same_bits_on_every_path("dam_break_2d_wcsph", {}, 6);
+}
+
+// The row clusters (physics/cluster_loop.inc: the summed density with the poly6 kernel, the
+// graphics force pass's fast path) against the cell loops they replace, on the widest path
+// the CPU has and on the baseline: the same bits. The general force loop with internal
+// energy reads the mask the clustered density pass writes; a wide support gives more
+// candidates than the mask holds; XSPH on in 3D; the seed's box scene has rho_0 = 0.
+void expect_clusters_match_cells(const std::string &scene,
+                                 const std::vector<std::pair<std::string, std::string>> &sets,
+                                 int steps)
+{
+    const int old = simd_set_cap(SIMD_AVX512);
+    const int top = simd_level();
+    simd_set_cap(old);
+    for (int lv : {SIMD_BASE, top}) {
+        const std::vector<double> cells = run_at(lv, scene, sets, steps, true);
+        const std::vector<double> rows = run_at(lv, scene, sets, steps, false);
+        ASSERT_FALSE(cells.empty()) << scene;
+        ASSERT_EQ(rows.size(), cells.size()) << scene;
+        EXPECT_EQ(std::memcmp(rows.data(), cells.data(), cells.size() * sizeof(double)), 0)
+            << scene << " at " << simd_level_name(lv) << ": the row clusters differ from the cells";
+    }
+}
+
+TEST(RowClusters, GiveTheCellLoopsBits)
+{
+    expect_clusters_match_cells("dam_break_3d", {{"physics.xsph", "true"}}, 6);
+    expect_clusters_match_cells("dam_break_2d", {}, 6);
+    expect_clusters_match_cells("block_in_box", {}, 6);
+    expect_clusters_match_cells("dam_break_3d", {{"physics.internal_energy", "true"}}, 3);
+    expect_clusters_match_cells("dam_break_3d", {{"kernel.h_factor", "3.2"}}, 3);
 }
 
 } // namespace

@@ -195,6 +195,8 @@ struct sph_sim {
     int mask_words;        /* f.nmask's 64-bit words per particle */
     int kick_mask_valid;   /* f.nmask holds this rates call's force-pass words */
     int nbr_keep_off;      /* every pass takes the distance test (a switch for the tests) */
+    int density_mask;      /* the density pass leaves f.nmask (step/rates asks the scheme) */
+    int clusters_off;      /* the passes run by cells, not by row clusters (for the tests) */
     uint64_t nbr_tests[2]; /* distance tests of the force and kick passes since init */
 
     sim_clock clock;

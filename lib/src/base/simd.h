@@ -86,6 +86,20 @@ static inline uint64_t simd_lt_word_base(const double *c, double s2)
 }
 #endif
 
+/* The lanes of a vector of SIMD_LANES doubles with a < s (false for NaN), as the bits of
+ * the result: the lane clusters' test (physics/density_loops.inc). Macros, so that a
+ * 32- or 64-byte vector never crosses a function of another instruction set. */
+#if SIMD_ISA_PATHS
+#define simd_lt_bits_base(a, s)                                                                  \
+    ((unsigned)_mm_movemask_pd(_mm_cmplt_pd((__m128d)(a), _mm_set1_pd(s))))
+#define simd_lt_bits_avx2(a, s)                                                                  \
+    ((unsigned)_mm256_movemask_pd(_mm256_cmp_pd((__m256d)(a), _mm256_set1_pd(s), _CMP_LT_OQ)))
+#define simd_lt_bits_avx512(a, s)                                                                \
+    ((unsigned)_mm512_cmp_pd_mask((__m512d)(a), _mm512_set1_pd(s), _CMP_LT_OQ))
+#else
+#define simd_lt_bits_base(a, s) ((unsigned)((a)[0] < (s)) | ((unsigned)((a)[1] < (s)) << 1))
+#endif
+
 /* For the loops that add terms in order: GCC would otherwise vectorise such a sum as an
  * in-order (fold-left) reduction, lane by lane, which keeps the bits but is many times
  * slower than the scalar loop. Used with noinline, on a function of its own. */

@@ -9,6 +9,7 @@ typedef struct density_ctx {
     int64_t *nbr;    /* neighbour counts, when asked for */
     uint64_t *nmask; /* the masks left for the later passes */
     kernel_t kd;
+    const cells_grid *g; /* the row clusters' grid */
 } density_ctx;
 
 #define PER_DIM_FILE "physics/density_loops.inc"
@@ -19,10 +20,19 @@ void density_summation(sph_sim *sim)
     const fields_registry *r = &sim->reg;
     const density_ctx ctx = {fields_data(r, sim->f.pos),  fields_data(r, sim->f.mass),
                              fields_data(r, sim->f.rho),  fields_data(r, sim->f.nbr),
-                             fields_data(r, sim->f.nmask), sim->model.kd};
+                             sim->density_mask ? fields_data(r, sim->f.nmask) : NULL,
+                             sim->model.kd, &sim->grid};
     /* This rank's cells only: halo particles are neighbours, not outputs. */
     const size_t lo = sim->dc.cell_lo, hi = sim->dc.cell_hi;
-    sim->pass_failed |= sim->sc.dim == 2 ? SIMD_PICK(density_loop_2d)(&sim->grid, lo, hi, r->n, &ctx)
-                                         : SIMD_PICK(density_loop_3d)(&sim->grid, lo, hi, r->n, &ctx);
-    sim->mask_valid = 1;
+    const int dim = sim->sc.dim;
+    if (ctx.kd.kind == KERNEL_POLY6 && !sim->clusters_off) {
+        if (dim == 2)
+            SIMD_PICK(density_rows_loop_2d)(&sim->grid, lo, hi, r->n, &ctx);
+        else
+            SIMD_PICK(density_rows_loop_3d)(&sim->grid, lo, hi, r->n, &ctx);
+    } else {
+        sim->pass_failed |= dim == 2 ? SIMD_PICK(density_loop_2d)(&sim->grid, lo, hi, r->n, &ctx)
+                                     : SIMD_PICK(density_loop_3d)(&sim->grid, lo, hi, r->n, &ctx);
+    }
+    sim->mask_valid = sim->density_mask;
 }

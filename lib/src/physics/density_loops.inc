@@ -10,7 +10,7 @@ SIMD_FN static void NB(density_cell)(const density_ctx *ctx, const nbr_cell *cel
     uint64_t *SPH_RESTRICT nmask = ctx->nmask;
     const kernel_t kd = ctx->kd;
     const double s2 = kd.support2;
-    const int masked = cell->ncand <= NBR_MASK_BITS;
+    const int masked = nmask && cell->ncand <= NBR_MASK_BITS;
     for (uint32_t i = cell->first; i < cell->end; i++) {
         uint64_t *mk = masked ? nmask + (size_t)i * NBR_MASK_WORDS : NULL;
         const size_t n = NB(gather_density)(x, i, cell, s2, b, mk);
@@ -30,6 +30,94 @@ SIMD_FN static void NB(density_cell)(const density_ctx *ctx, const nbr_cell *cel
             nbr[i] = (int64_t)n;
     }
 }
+
+/* ---- The summation density by clusters of a row (the poly6 kernel): up to SIMD_LANES
+ * consecutive particles of one row of cells, one per vector lane, against the union of
+ * their candidates, which the row's ranges widened to the cluster's cells give. Each
+ * candidate j is tested against every lane at once and added to the lanes it is a
+ * neighbour of (a select, not an add of zero), so each lane adds its neighbours in
+ * candidate order, as NB(density_cell) does: the same sums, bit for bit. The mask bit of
+ * a neighbour is its position in the lane's own candidate list (j less the start of the
+ * lane's range in that row, plus the lane's candidates in the rows before). */
+SIMD_FN static void NB(density_cluster)(const density_ctx *ctx, const nbr_cluster *cl)
+{
+    enum { W = SIMD_LANES, R = CELLS_REACH };
+    typedef double vd __attribute__((vector_size(SIMD_LANES * sizeof(double))));
+    typedef long long vi __attribute__((vector_size(SIMD_LANES * sizeof(double))));
+    const double *SPH_RESTRICT x = ctx->x, *SPH_RESTRICT m = ctx->m;
+    const uint32_t *SPH_RESTRICT start = ctx->g->start;
+    const kernel_t kd = ctx->kd;
+    const double s2 = kd.support2, h2 = kd.h2, cw = kd.cw;
+    const int na = ctx->g->win_n[ctx->g->axis[0]];
+    const uint32_t i0 = cl->i0, nl = cl->nl;
+    vd X0 = {0}, X1 = {0}, X2 = {0}, S = {0};
+    vi C = {0};
+    size_t ncand[W]; /* the lane's candidates in the rows before */
+    int l0[W], l1[W];  /* the lane's own cells along the row */
+    uint64_t lm[W][NBR_MASK_WORDS];
+    for (int l = 0; l < W; l++) {
+        const uint32_t i = i0 + (uint32_t)(l < (int)nl ? l : 0);
+        /* a lane past the cluster's end at NaN: it passes no test */
+        X0[l] = l < (int)nl ? x[(size_t)i * DIM] : NAN;
+        X1[l] = l < (int)nl ? x[(size_t)i * DIM + 1] : NAN;
+        X2[l] = DIM == 3 && l < (int)nl ? x[(size_t)i * DIM + DIM - 1] : 0.0;
+        const int xa = cl->xa[l < (int)nl ? l : 0];
+        l0[l] = xa > R ? xa - R : 0;
+        l1[l] = xa < na - 1 - R ? xa + R : na - 1;
+        ncand[l] = 0;
+        for (int w = 0; w < NBR_MASK_WORDS; w++)
+            lm[l][w] = 0;
+    }
+    for (int k = 0; k < cl->nr; k++) {
+        const uint32_t jb = cl->rb[k], je = cl->re[k];
+        const size_t rw = cl->row[k];
+        int64_t delta[W]; /* lane l's mask bit of candidate j: j + delta[l] */
+        for (int l = 0; l < W; l++) {
+            const uint32_t lb = start[rw + (size_t)l0[l]], le = start[rw + (size_t)l1[l] + 1];
+            delta[l] = (int64_t)ncand[l] - (int64_t)lb;
+            ncand[l] += le - lb;
+        }
+        const double *SPH_RESTRICT xj = x + (size_t)jb * DIM;
+        for (uint32_t j = jb; j < je; j++, xj += DIM) {
+            const double mj = m[j];
+            const vd d0 = X0 - xj[0], d1 = X1 - xj[1];
+            vd r2 = d0 * d0 + d1 * d1;
+            if (DIM == 3) {
+                const vd d2 = X2 - xj[DIM - 1];
+                r2 += d2 * d2;
+            }
+            const vi pass = r2 < s2;
+            const vd d = h2 - r2;
+            const vd sum = S + mj * (cw * d * d * d);
+            S = (vd)(((vi)sum & pass) | ((vi)S & ~pass));
+            C -= pass;
+            if (!ctx->nmask)
+                continue;
+            unsigned pm = SIMD_LT_BITS(r2, s2);
+            while (pm) { /* a neighbour's bit in its lane's mask */
+                const int l = __builtin_ctz(pm);
+                pm &= pm - 1;
+                const uint64_t q = (uint64_t)((int64_t)j + delta[l]);
+                if (q < NBR_MASK_BITS)
+                    lm[l][q >> 6] |= (uint64_t)1 << (q & 63u);
+            }
+        }
+    }
+    for (int l = 0; l < (int)nl; l++) {
+        const uint32_t i = i0 + (uint32_t)l;
+        ctx->rho[i] = S[l];
+        if (ctx->nbr)
+            ctx->nbr[i] = C[l];
+        if (ctx->nmask && ncand[l] <= NBR_MASK_BITS)
+            for (int w = 0; w < NBR_MASK_WORDS; w++)
+                ctx->nmask[(size_t)i * NBR_MASK_WORDS + w] = lm[l][w];
+    }
+}
+
+#define LOOP_NAME NB(density_rows_loop)
+#define LOOP_CTX density_ctx
+#define LOOP_CLUSTER NB(density_cluster)
+#include "physics/cluster_loop.inc"
 
 #define LOOP_NAME NB(density_loop)
 #define LOOP_CTX density_ctx

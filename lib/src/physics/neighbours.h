@@ -150,6 +150,50 @@ static inline size_t nbr_candidates(const uint32_t *rb, const uint32_t *re, int 
     return c;
 }
 
+/* ---- Row clusters (physics/cluster_loop.inc): up to NBR_LANES_MAX consecutive particles
+ * of one row of cells along the grid's fastest axis, one per vector lane, and the union of
+ * their candidates: the stencil's rows widened to the cluster's first and last cells. Each
+ * union row is one contiguous, ascending range of particles, and the rows come in
+ * increasing cell order, so a lane that skips the union's non-neighbours visits its own
+ * neighbours in its candidate order (cells_neighbour_ranges). */
+#define NBR_LANES_MAX 8
+
+typedef struct nbr_cluster {
+    uint32_t i0, nl;   /* the particles [i0, i0 + nl) */
+    int nr;            /* stencil rows, empty ones included */
+    uint32_t rb[CELLS_MAX_RANGES], re[CELLS_MAX_RANGES]; /* the union's ranges */
+    size_t row[CELLS_MAX_RANGES]; /* each row's first window cell */
+    int xa[NBR_LANES_MAX];        /* each lane's cell along the row */
+} nbr_cluster;
+
+/* The union ranges of the cluster of the nl (1 .. NBR_LANES_MAX) particles from i0, all of
+ * one row of cells (g->cell holds their cells). */
+static inline void nbr_cluster_ranges(const cells_grid *g, uint32_t i0, uint32_t nl,
+                                      nbr_cluster *cl)
+{
+    const int R = CELLS_REACH;
+    const int na = g->win_n[g->axis[0]], nb = g->win_n[g->axis[1]], ns = g->win_n[g->axis[2]];
+    const uint32_t row = g->cell[i0] / (uint32_t)na;
+    const int cs = (int)(row / (uint32_t)nb), cb = (int)(row - (uint32_t)cs * (uint32_t)nb);
+    cl->i0 = i0;
+    cl->nl = nl;
+    for (uint32_t l = 0; l < nl; l++)
+        cl->xa[l] = (int)(g->cell[i0 + l] - row * (uint32_t)na);
+    const int xlo = cl->xa[0], xhi = cl->xa[nl - 1];
+    const int a0 = xlo > R ? xlo - R : 0, a1 = xhi < na - 1 - R ? xhi + R : na - 1;
+    const int b0 = cb > R ? cb - R : 0, b1 = cb < nb - 1 - R ? cb + R : nb - 1;
+    const int s0 = cs > R ? cs - R : 0, s1 = cs < ns - 1 - R ? cs + R : ns - 1;
+    int k = 0;
+    for (int z = s0; z <= s1; z++)
+        for (int y = b0; y <= b1; y++, k++) {
+            const size_t rw = ((size_t)z * (size_t)nb + (size_t)y) * (size_t)na;
+            cl->row[k] = rw;
+            cl->rb[k] = g->start[rw + (size_t)a0];
+            cl->re[k] = g->start[rw + (size_t)a1 + 1];
+        }
+    cl->nr = k;
+}
+
 #ifdef __cplusplus
 }
 #endif

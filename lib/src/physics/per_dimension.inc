@@ -6,6 +6,8 @@
  * at the end. */
 #define SIMD_FN
 #define SIMD_LT_WORD simd_lt_word_base
+#define SIMD_LANES 2
+#define SIMD_LT_BITS simd_lt_bits_base
 #define DIM 2
 #define NB(name) name##_2d
 #include PER_DIM_FILE
@@ -18,4 +20,6 @@
 #undef NB
 #undef SIMD_FN
 #undef SIMD_LT_WORD
+#undef SIMD_LANES
+#undef SIMD_LT_BITS
 #undef PER_DIM_FILE

@@ -98,6 +98,23 @@ static void graphics_volumes(sph_sim *sim)
     }
 }
 
+/* The fast path: the seed's default pair of kernels, written out (graphics_loops.inc). */
+static int graphics_fast(const sim_model *md)
+{
+    return md->kp.kind == KERNEL_SPIKY && md->kv.kind == KERNEL_VISCOSITY && !md->internal_energy &&
+           !md->surface && md->kp.h == md->kv.h;
+}
+
+/* The fast path by row clusters, which take their own distance test: XSPH there needs the
+ * poly6 density kernel. */
+static int graphics_row_clusters(const sph_sim *sim)
+{
+    const sim_model *md = &sim->model;
+    return graphics_fast(md) && (!md->xsph || md->kd.kind == KERNEL_POLY6) && !sim->clusters_off;
+}
+
+static int graphics_reads_density_mask(const sph_sim *sim) { return !graphics_row_clusters(sim); }
+
 static void graphics_forces(sph_sim *sim)
 {
     const fields_registry *r = &sim->reg;
@@ -113,12 +130,18 @@ static void graphics_forces(sph_sim *sim)
         fields_data(r, sim->f.nmask),  md->kp, md->kv, md->kd, md->kc, s2, mu,
         sim->sc.surface_threshold,     md->viscosity && mu > 0.0,     md->xsph, use_e, use_surf,
         0, 0};
-    c.fast = md->kp.kind == KERNEL_SPIKY && md->kv.kind == KERNEL_VISCOSITY && !use_e &&
-             !use_surf && md->kp.h == md->kv.h;
+    c.fast = graphics_fast(md);
     /* The masks hold the density kernel's neighbours: usable when its support is the
      * force pass's. */
     c.have_mask = sim->mask_valid && md->kd.support2 == s2;
     const size_t lo = sim->dc.cell_lo, hi = sim->dc.cell_hi;
+    if (graphics_row_clusters(sim)) {
+        if (sim->sc.dim == 2)
+            SIMD_PICK(graphics_forces_rows_2d)(&sim->grid, lo, hi, r->n, &c);
+        else
+            SIMD_PICK(graphics_forces_rows_3d)(&sim->grid, lo, hi, r->n, &c);
+        return;
+    }
     sim->pass_failed |= sim->sc.dim == 2
                             ? SIMD_PICK(graphics_forces_loop_2d)(&sim->grid, lo, hi, r->n, &c)
                             : SIMD_PICK(graphics_forces_loop_3d)(&sim->grid, lo, hi, r->n, &c);
@@ -159,4 +182,5 @@ const scheme_ops scheme_graphics = {
     .continuity_kick = NULL,
     .cfl = graphics_cfl,
     .compressive_energy = graphics_compressive_energy, /* energy bound */
+    .reads_density_mask = graphics_reads_density_mask,
 };

@@ -100,3 +100,83 @@ SIMD_FN static void NB(graphics_forces_cell)(const graphics_force_ctx *ctx,
 #define LOOP_CTX graphics_force_ctx
 #define LOOP_CELL NB(graphics_forces_cell)
 #include "physics/neighbour_loop.inc"
+
+/* The fast path's force pass by row clusters (physics/cluster_loop.inc): the lanes are the
+ * cluster's particles, each candidate j of the union is taken by the lanes it is a
+ * neighbour of (the test of the density pass's mask, r^2 < s2 and r^2 > 0, by the same
+ * expression) and skipped by the others by a select, so each lane adds the terms of
+ * NB(graphics_forces_cell)'s fast path in its candidate order: the same bits. XSPH needs
+ * the poly6 density kernel here. */
+SIMD_FN static void NB(graphics_forces_cluster)(const graphics_force_ctx *ctx,
+                                                const nbr_cluster *cl)
+{
+    enum { W = SIMD_LANES };
+    typedef double vd __attribute__((vector_size(SIMD_LANES * sizeof(double))));
+    typedef long long vi __attribute__((vector_size(SIMD_LANES * sizeof(double))));
+    const double *SPH_RESTRICT x = ctx->x, *SPH_RESTRICT v = ctx->v;
+    const double *SPH_RESTRICT vol = ctx->vol, *SPH_RESTRICT pvol = ctx->pvol;
+    const double s2 = ctx->s2, mu = ctx->mu, h = ctx->kp.h, cgp = ctx->kp.cg, clv = ctx->kv.cl;
+    const double kd2 = ctx->kd.support2, kh2 = ctx->kd.h2, kcw = ctx->kd.cw;
+    const int use_visc = ctx->use_visc, use_xsph = ctx->use_xsph;
+    const uint32_t i0 = cl->i0, nl = cl->nl;
+    vd X[3] = {{0}}, V[3] = {{0}}, P = {0}, F[3] = {{0}}, SX[3] = {{0}};
+    for (int l = 0; l < W; l++) {
+        const size_t i = i0 + (uint32_t)(l < (int)nl ? l : 0);
+        for (int k = 0; k < DIM; k++) {
+            /* a lane past the cluster's end at NaN: it passes no test */
+            X[k][l] = l < (int)nl ? x[i * DIM + k] : NAN;
+            V[k][l] = v[i * DIM + k];
+        }
+        P[l] = ctx->p[i];
+    }
+    for (int q = 0; q < cl->nr; q++) {
+        const double *SPH_RESTRICT xj = x + (size_t)cl->rb[q] * DIM;
+        const double *SPH_RESTRICT vj = v + (size_t)cl->rb[q] * DIM;
+        for (uint32_t j = cl->rb[q]; j < cl->re[q]; j++, xj += DIM, vj += DIM) {
+            vd dx[3], r2;
+            for (int k = 0; k < DIM; k++)
+                dx[k] = X[k] - xj[k];
+            r2 = dx[0] * dx[0] + dx[1] * dx[1];
+            if (DIM == 3)
+                r2 += dx[DIM - 1] * dx[DIM - 1];
+            const vi pass = (r2 < s2) & (r2 != 0.0);
+            if (!SIMD_LT_BITS(r2, s2))
+                continue;
+            const double vlj = vol[j], pvj = pvol[j];
+            vd rrv;
+            for (int l = 0; l < W; l++)
+                rrv[l] = sqrt(r2[l]);
+            const vd hr = h - rrv;
+            const vd fp = -0.5 * (P * vlj + pvj) * (cgp * hr * hr / rrv);
+            const vd fv = use_visc ? mu * vlj * (clv * hr) : (vd){0};
+            for (int k = 0; k < DIM; k++) {
+                const vd t = F[k] + (fp * dx[k] + fv * (vj[k] - V[k]));
+                F[k] = (vd)(((vi)t & pass) | ((vi)F[k] & ~pass));
+            }
+            if (use_xsph) {
+                const vd d = kh2 - r2;
+                const vi in = r2 < kd2;
+                const vd w = (vd)((vi)(kcw * d * d * d) & in);
+                const vd fx = vlj * w;
+                for (int k = 0; k < DIM; k++) {
+                    const vd t = SX[k] + fx * (V[k] - vj[k]);
+                    SX[k] = (vd)(((vi)t & pass) | ((vi)SX[k] & ~pass));
+                }
+            }
+        }
+    }
+    for (int l = 0; l < (int)nl; l++) {
+        const size_t i = i0 + (uint32_t)l;
+        const double rhoi = ctx->rho[i];
+        for (int k = 0; k < DIM; k++)
+            ctx->acc[i * DIM + k] = F[k][l] / rhoi;
+        if (use_xsph)
+            for (int k = 0; k < DIM; k++)
+                ctx->xs[i * DIM + k] = SX[k][l];
+    }
+}
+
+#define LOOP_NAME NB(graphics_forces_rows)
+#define LOOP_CTX graphics_force_ctx
+#define LOOP_CLUSTER NB(graphics_forces_cluster)
+#include "physics/cluster_loop.inc"

@@ -77,6 +77,10 @@ struct scheme_ops {
      * equation of state's compressive energy per unit mass at density rho, J/kg
      * (schemes/eos_energy.h); NULL: the scheme defines none. */
     double (*compressive_energy)(const sph_sim *sim, double rho);
+    /* ---- neighbours: whether the force pass reads the density pass's neighbour mask
+     * (physics/neighbours.h); NULL: it does. A force pass that takes its own distance test
+     * (the graphics scheme's row clusters) spares the density pass the mask. */
+    int (*reads_density_mask)(const sph_sim *sim);
 };
 
 /* The scheme of scene id, or NULL. */

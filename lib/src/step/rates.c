@@ -139,6 +139,7 @@ static sph_status density_stage(sph_sim *sim, int *reused)
     /* a reused density's masks are kept only where the rows and cells are */
     sim->mask_valid = keep;
     if (sim->model.summation && !reuse) {
+        sim->density_mask = !sim->scheme->reads_density_mask || sim->scheme->reads_density_mask(sim);
         density_summation(sim);
         density_mark(sim);
     }
