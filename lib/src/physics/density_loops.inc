@@ -39,8 +39,9 @@ SIMD_FN static void NB(density_cell)(const density_ctx *ctx, const nbr_cell *cel
  * candidate order, as NB(density_cell) does: the same sums, bit for bit. The mask bit of
  * a neighbour is its position in the lane's own candidate list (j less the start of the
  * lane's range in that row, plus the lane's candidates in the rows before). */
-SIMD_FN static void NB(density_cluster)(const density_ctx *ctx, const nbr_cluster *cl)
+SIMD_FN static void NB(density_cluster)(const density_ctx *ctx, const nbr_cluster *cl, nbr_buf *b)
 {
+    (void)b;
     enum { W = SIMD_LANES, R = CELLS_REACH };
     typedef double vd __attribute__((vector_size(SIMD_LANES * sizeof(double))));
     typedef long long vi __attribute__((vector_size(SIMD_LANES * sizeof(double))));
@@ -72,7 +73,7 @@ SIMD_FN static void NB(density_cluster)(const density_ctx *ctx, const nbr_cluste
         const uint32_t jb = cl->rb[k], je = cl->re[k];
         const size_t rw = cl->row[k];
         int64_t delta[W]; /* lane l's mask bit of candidate j: j + delta[l] */
-        for (int l = 0; l < W; l++) {
+        for (int l = 0; l < W && ctx->nmask; l++) {
             const uint32_t lb = start[rw + (size_t)l0[l]], le = start[rw + (size_t)l1[l] + 1];
             delta[l] = (int64_t)ncand[l] - (int64_t)lb;
             ncand[l] += le - lb;

@@ -106,11 +106,13 @@ static int graphics_fast(const sim_model *md)
 }
 
 /* The fast path by row clusters, which take their own distance test: XSPH there needs the
- * poly6 density kernel. */
+ * poly6 density kernel. At the baseline's two lanes the clusters are slower than the cells
+ * (docs/RESULTS.md), so they need AVX2. */
 static int graphics_row_clusters(const sph_sim *sim)
 {
     const sim_model *md = &sim->model;
-    return graphics_fast(md) && (!md->xsph || md->kd.kind == KERNEL_POLY6) && !sim->clusters_off;
+    return graphics_fast(md) && (!md->xsph || md->kd.kind == KERNEL_POLY6) &&
+           simd_level() >= SIMD_AVX2 && !sim->clusters_off;
 }
 
 static int graphics_reads_density_mask(const sph_sim *sim) { return !graphics_row_clusters(sim); }
@@ -136,10 +138,9 @@ static void graphics_forces(sph_sim *sim)
     c.have_mask = sim->mask_valid && md->kd.support2 == s2;
     const size_t lo = sim->dc.cell_lo, hi = sim->dc.cell_hi;
     if (graphics_row_clusters(sim)) {
-        if (sim->sc.dim == 2)
-            SIMD_PICK(graphics_forces_rows_2d)(&sim->grid, lo, hi, r->n, &c);
-        else
-            SIMD_PICK(graphics_forces_rows_3d)(&sim->grid, lo, hi, r->n, &c);
+        sim->pass_failed |= sim->sc.dim == 2
+                                ? SIMD_PICK(graphics_forces_rows_2d)(&sim->grid, lo, hi, r->n, &c)
+                                : SIMD_PICK(graphics_forces_rows_3d)(&sim->grid, lo, hi, r->n, &c);
         return;
     }
     sim->pass_failed |= sim->sc.dim == 2
