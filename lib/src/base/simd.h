@@ -10,8 +10,10 @@
  * - Every ISA path evaluates each pair by the same IEEE operations in the same order: the
  *   library is built with -ffp-contract=off (no FMA contraction) and never reassociates, and
  *   add, multiply, divide and square root are correctly rounded at every width. Vectors run
- *   across the pairs of one particle; each particle's sums are then added in candidate
- *   order. So every path gives the same bits (tests/test_simd.cpp runs scenes on each).
+ *   across the pairs of one particle, each particle's sums then added in candidate order,
+ *   or across the particles of a row cluster (physics/cluster_loop.inc), each lane adding
+ *   its own neighbours in candidate order. So every path gives the same bits
+ *   (tests/test_simd.cpp runs scenes on each).
  * - simd_level() never exceeds what the CPU supports; simd_set_cap lowers it (the tests
  *   and the benchmark use it to run the narrower paths). */
 #ifndef SPH_SIMD_H

@@ -9,7 +9,9 @@
  *   LOOP_CLUSTER void LOOP_CLUSTER(const LOOP_CTX *ctx, const nbr_cluster *cl, nbr_buf *b)
  *                (b, the thread's neighbour buffer, has room for the union's candidates)
  * Creates:
- *   SIMD_FN static int LOOP_NAME(const cells_grid *g, size_t c_lo, size_t c_hi, size_t n,
+ *   _Static_assert(SIMD_LANES <= NBR_LANES_MAX, "a cluster's lanes fit nbr_cluster");
+
+SIMD_FN static int LOOP_NAME(const cells_grid *g, size_t c_lo, size_t c_hi, size_t n,
  *                                const LOOP_CTX *ctx)
  *   over the particles of the cells [c_lo, c_hi) (n: particles in the local array, which
  *   decides whether threads pay off); returns 1 when a thread's buffer could not grow (its

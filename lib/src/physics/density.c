@@ -1,6 +1,8 @@
 /* density: see density.h. */
 #include "physics/density.h"
 
+#include <string.h>
+
 #include "physics/neighbours.h"
 
 typedef struct density_ctx {

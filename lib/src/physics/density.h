@@ -4,8 +4,11 @@
  * Invariants:
  * - Self term included; neighbours in (cell, id) order, so rho is bit-identical for any
  *   thread or rank count.
- * - It leaves f.nmask, the candidates that passed its distance test, and sets mask_valid:
- *   the later passes of the same rate evaluation read their neighbours from it. */
+ * - With sim->density_mask (the scheme's force pass reads it) it leaves f.nmask, the
+ *   candidates that passed its distance test, and sets mask_valid: the later passes of the
+ *   same rate evaluation read their neighbours from it. Without, it writes no mask.
+ * - With the poly6 kernel from AVX2 on it runs by row clusters (physics/cluster_loop.inc),
+ *   otherwise by cells; both give the same bits. */
 #ifndef SPH_DENSITY_H
 #define SPH_DENSITY_H
 

@@ -51,17 +51,18 @@ SIMD_FN static void NB(density_cluster)(const density_ctx *ctx, const nbr_cluste
     const double s2 = kd.support2, h2 = kd.h2, cw = kd.cw;
     const int na = ctx->g->win_n[ctx->g->axis[0]];
     const uint32_t i0 = cl->i0, nl = cl->nl;
-    vd X0 = {0}, X1 = {0}, X2 = {0}, S = {0};
+    vd X0, X1, X2, S = {0};
     vi C = {0};
     size_t ncand[W]; /* the lane's candidates in the rows before */
     int l0[W], l1[W];  /* the lane's own cells along the row */
     uint64_t lm[W][NBR_MASK_WORDS];
+    double tx[3][W]; /* the lanes' positions, through memory (as graphics_loops.inc) */
     for (int l = 0; l < W; l++) {
         const uint32_t i = i0 + (uint32_t)(l < (int)nl ? l : 0);
         /* a lane past the cluster's end at NaN: it passes no test */
-        X0[l] = l < (int)nl ? x[(size_t)i * DIM] : NAN;
-        X1[l] = l < (int)nl ? x[(size_t)i * DIM + 1] : NAN;
-        X2[l] = DIM == 3 && l < (int)nl ? x[(size_t)i * DIM + DIM - 1] : 0.0;
+        tx[0][l] = l < (int)nl ? x[(size_t)i * DIM] : NAN;
+        tx[1][l] = l < (int)nl ? x[(size_t)i * DIM + 1] : NAN;
+        tx[2][l] = DIM == 3 && l < (int)nl ? x[(size_t)i * DIM + DIM - 1] : 0.0;
         const int xa = cl->xa[l < (int)nl ? l : 0];
         l0[l] = xa > R ? xa - R : 0;
         l1[l] = xa < na - 1 - R ? xa + R : na - 1;
@@ -69,6 +70,9 @@ SIMD_FN static void NB(density_cluster)(const density_ctx *ctx, const nbr_cluste
         for (int w = 0; w < NBR_MASK_WORDS; w++)
             lm[l][w] = 0;
     }
+    memcpy(&X0, tx[0], sizeof X0);
+    memcpy(&X1, tx[1], sizeof X1);
+    memcpy(&X2, tx[2], sizeof X2);
     for (int k = 0; k < cl->nr; k++) {
         const uint32_t jb = cl->rb[k], je = cl->re[k];
         const size_t rw = cl->row[k];

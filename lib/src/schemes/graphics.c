@@ -4,11 +4,15 @@
  *
  * Invariants:
  * - The force pass is a gather loop over the density pass's neighbours (its mask when the
- *   supports agree), in (cell, id) order: bit-identical for any thread or rank count.
+ *   supports agree), in (cell, id) order: bit-identical for any thread or rank count. The
+ *   fast path from AVX2 on runs by row clusters with its own distance test (the density
+ *   pass then writes no mask): each lane adds its neighbours in the same order, so the
+ *   same bits.
  * - The seed's default pair (spiky pressure, viscosity-kernel laplacian, no internal energy
  *   or colour field) has a fast path with the kernels written out; it computes the same
  *   expressions as the general path. */
 #include <math.h>
+#include <string.h>
 
 #include "physics/neighbours.h"
 #include "physics/pairs.h"

@@ -120,15 +120,23 @@ SIMD_FN static void NB(graphics_forces_cluster)(const graphics_force_ctx *ctx,
     const double kd2 = ctx->kd.support2, kh2 = ctx->kd.h2, kcw = ctx->kd.cw;
     const int use_visc = ctx->use_visc, use_xsph = ctx->use_xsph;
     const uint32_t i0 = cl->i0, nl = cl->nl;
-    vd X[3] = {{0}}, V[3] = {{0}}, P = {0}, F[3] = {{0}}, SX[3] = {{0}};
-    for (int l = 0; l < W; l++) {
-        const size_t i = i0 + (uint32_t)(l < (int)nl ? l : 0);
-        for (int k = 0; k < DIM; k++) {
-            /* a lane past the cluster's end at NaN: it passes no test */
-            X[k][l] = l < (int)nl ? x[i * DIM + k] : NAN;
-            V[k][l] = v[i * DIM + k];
+    vd X[3], V[3], P, F[3] = {{0}}, SX[3] = {{0}};
+    {
+        /* the lanes' own values, through memory: a vector built lane by lane takes
+         * register-to-register moves that valgrind 3.19 cannot decode */
+        double tx[3][W], tv[3][W], tp[W];
+        for (int l = 0; l < W; l++) {
+            const size_t i = i0 + (uint32_t)(l < (int)nl ? l : 0);
+            for (int k = 0; k < 3; k++) {
+                /* a lane past the cluster's end at NaN: it passes no test */
+                tx[k][l] = k >= DIM ? 0.0 : l < (int)nl ? x[i * DIM + k] : NAN;
+                tv[k][l] = k < DIM ? v[i * DIM + k] : 0.0;
+            }
+            tp[l] = ctx->p[i];
         }
-        P[l] = ctx->p[i];
+        memcpy(X, tx, sizeof X);
+        memcpy(V, tv, sizeof V);
+        memcpy(&P, tp, sizeof P);
     }
     for (int q = 0; q < cl->nr; q++) {
         const double *SPH_RESTRICT xj = x + (size_t)cl->rb[q] * DIM;
