@@ -145,7 +145,9 @@ static double particle_bytes(const scene *sc, const scheme_ops *sch, double supp
     const integrator_ops *in = integrator_for(sc->integrator);
     const int summation = !sch->continuity || sc->density == DENSITY_SUMMATION;
     const int kick = !summation && in && in->density_kick;
-    int words = summation ? NBR_MASK_WORDS : 1;
+    /* a scheme that may skip the density mask (reads_density_mask) counts one word: this
+     * is the least a particle needs */
+    int words = summation && !sch->reads_density_mask ? NBR_MASK_WORDS : 1;
     if (kick) {
         double size[3] = {1.0, 1.0, 1.0};
         for (int a = 0; a < sc->dim; a++) {
@@ -370,10 +372,12 @@ sph_status model_register_fields(sph_sim *sim)
              /* the scheme's per-particle pressure term (p V, or p / rho^2): its unit is the
               * scheme's */
              add_field(sim, &sim->f.pvol, "pressure_term", "-", FIELD_F64, 1, FIELD_SORT) &&
-             /* the density pass's mask (summation), the force pass's words for the
-              * continuity kick (physics/neighbours.h), or one unused word */
+             /* the density pass's mask (summation, when the force pass reads it), the force
+              * pass's words for the continuity kick (physics/neighbours.h), or one unused
+              * word */
              (sim->mask_words =
-                  sim->model.summation ? NBR_MASK_WORDS
+                  sim->model.summation && scheme_reads_density_mask(sim->scheme, sim) ? NBR_MASK_WORDS
+                  : sim->model.summation ? 1
                   : sim->model.kick    ? nbr_mask_words_for(dim, sim->grid.size, sc->spacing)
                                        : 1) > 0 &&
              add_field(sim, &sim->f.nmask, "neighbour_mask", "1", FIELD_I64, sim->mask_words, 0);

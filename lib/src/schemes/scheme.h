@@ -83,6 +83,13 @@ struct scheme_ops {
     int (*reads_density_mask)(const sph_sim *sim);
 };
 
+/* Whether the run's force pass reads the density pass's mask (the hook, or yes). The mask
+ * field is registered that wide only then (model.c), so a reader also needs the width. */
+static inline int scheme_reads_density_mask(const scheme_ops *s, const sph_sim *sim)
+{
+    return !s->reads_density_mask || s->reads_density_mask(sim);
+}
+
 /* The scheme of scene id, or NULL. */
 const scheme_ops *scheme_for(scene_scheme id);
 

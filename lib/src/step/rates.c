@@ -3,6 +3,7 @@
 
 #include "base/comm.h"
 #include "physics/density.h"
+#include "physics/neighbours.h"
 #include "schemes/scheme.h"
 #include "step/moving.h"
 
@@ -136,10 +137,13 @@ static sph_status density_stage(sph_sim *sim, int *reused)
     if (st != SPH_OK)
         return st;
     double t1 = now_seconds();
-    /* a reused density's masks are kept only where the rows and cells are */
-    sim->mask_valid = keep;
+    /* the density pass leaves its mask when the force pass reads it and the field is that
+     * wide (model.c registers it so); a reused density's masks are kept only where the
+     * rows and cells are */
+    sim->density_mask = scheme_reads_density_mask(sim->scheme, sim) &&
+                        sim->mask_words >= NBR_MASK_WORDS;
+    sim->mask_valid = keep && sim->density_mask;
     if (sim->model.summation && !reuse) {
-        sim->density_mask = !sim->scheme->reads_density_mask || sim->scheme->reads_density_mask(sim);
         density_summation(sim);
         density_mark(sim);
     }
