@@ -6,6 +6,16 @@
 
 #include "base/comm.h"
 
+/* (__int128)v for |v| < 2^71, without the library's 128-bit conversion (a call of some 40
+ * instructions): below 2^62 the hardware's 64-bit truncation; above, v is a whole number
+ * with its ulp at least 2^10, so v 2^-10 is whole, below 2^61, and exact in 64 bits. */
+static inline __int128 exact_to_int128(double v)
+{
+    if (fabs(v) < 0x1p62)
+        return (__int128)(int64_t)v;
+    return (__int128)(int64_t)(v * 0x1p-10) * 1024;
+}
+
 /* Sum over every rank's x[0..n) that does not depend on the grouping: each value is scaled
  * by a power of two (exact) so the largest magnitude anywhere is about 2^70, truncated to a
  * 128-bit integer and summed exactly. Values below 2^-70 of the largest lose their low bits;
@@ -38,7 +48,7 @@ double exact_sum(const double *x, size_t n)
         __int128 part = 0;
 #pragma omp for schedule(static) nowait
         for (size_t i = 0; i < n; i++)
-            part += (__int128)(x[i] * up);
+            part += exact_to_int128(x[i] * up);
 #pragma omp critical(exact_sum_total)
         total += part; /* integer addition: the order does not matter */
     }
