@@ -406,6 +406,11 @@ sph_status model_register_fields(sph_sim *sim)
     if (ok && sc->transport_velocity)
         ok = add_field(sim, &sim->f.tvf_accel, "transport_acceleration", "m/s^2", FIELD_F64, dim,
                        FIELD_HALO);
+    /* the tension limit's clamp region (halo: the band reads its neighbours' surface flag) */
+    if (ok && sc->clamp_pressure && sc->clamp_region != CLAMP_REGION_ALL)
+        ok = add_field(sim, &sim->f.clamp_surface, "clamp_surface", "1", FIELD_U8, 1,
+                       FIELD_HALO) &&
+             add_field(sim, &sim->f.clamp_band, "clamp_band", "1", FIELD_U8, 1, 0);
     if (ok && sim->model.xsph)
         ok = add_field(sim, &sim->f.xsph, "xsph_sum", "m/s", FIELD_F64, dim, FIELD_SORT);
     if (ok && sim->model.surface) {

@@ -71,6 +71,8 @@ typedef struct particle_fields {
     int rho_grad, shift, shift_normal, shift_lambda;
     int shift_speed; /* scheme.shifting_speed local: the shift's speed scale of the step */
     int tvf_accel;   /* scheme.transport_velocity: the background-pressure acceleration */
+    /* fluid.clamp_region surface or band: the clamp's region, per equation-of-state call */
+    int clamp_surface, clamp_band;
     /* density reuse (step/rates.c): each particle's position when its summed density was
      * last computed, then 1 once computed (dim + 1 components); -1: every pass sums */
     int rho_at;

@@ -745,6 +745,27 @@ static sph_status check_diffusion_shifting(const scene *s, sph_error *err)
     return SPH_OK;
 }
 
+/* The tension limit (fluid.pressure_floor, fluid.clamp_region) shapes the wcsph scheme's
+ * clamp, so it needs both; the total energy bound's compressive energy knows only the clamp
+ * at 0 on every particle. */
+static sph_status check_pressure_clamp(const scene *s, sph_error *err)
+{
+    const char *key = s->pressure_floor != 0.0            ? "fluid.pressure_floor"
+                      : s->clamp_region != CLAMP_REGION_ALL ? "fluid.clamp_region"
+                                                            : NULL;
+    if (!key)
+        return SPH_OK;
+    if (!s->clamp_pressure)
+        return scene_fail_key(s, key, err, "needs fluid.clamp_negative_pressure: true");
+    if (s->scheme != SCHEME_WCSPH)
+        return scene_fail_key(s, key, err, "needs scheme.name: wcsph");
+    if (s->energy_bound != 0)
+        return scene_fail_key(s, key, err,
+                              "not with integrator.energy_bound: total, whose compressive "
+                              "energy takes the pressure clamped at 0 on every particle");
+    return SPH_OK;
+}
+
 sph_status scene_finalize(scene *s, sph_error *err)
 {
     scene_priv *pv = s->priv;
@@ -786,6 +807,7 @@ sph_status scene_finalize(scene *s, sph_error *err)
     derive_speeds(s, pv);
     if ((st = check_periodic(s, pv, err)) || (st = check_open(s, pv, err)) ||
         (st = check_diffusion_shifting(s, err)) || (st = check_energy_bound(s, err)) ||
+        (st = check_pressure_clamp(s, err)) || /* the tension limit */
         (st = check_output_layout(s, err)))
         return st;
     derive_checks(s, pv);

@@ -43,6 +43,9 @@ static const char *const out_compression_names[] = {"none", "deflate", NULL};
 static const char *const shifting_names[] = {"none", "sun2017", NULL};
 static const char *const energy_bound_names[] = {"mechanical", "total", NULL}; /* energy bound */
 static const char *const shift_speed_names[] = {"global", "local", NULL};
+static const char *const clamp_region_names[] = {"all", "surface", "band", NULL}; /* tension */
+_Static_assert(sizeof clamp_region_names / sizeof clamp_region_names[0] == CLAMP_REGION_COUNT + 1,
+               "clamp region");
 _Static_assert(sizeof shift_speed_names / sizeof shift_speed_names[0] == SHIFT_SPEED_COUNT + 1,
                "shift speed");
 _Static_assert(sizeof diffusion_names / sizeof diffusion_names[0] == DIFFUSION_COUNT + 1, "diff");
@@ -435,6 +438,18 @@ const key_def top_keys[] = {
      .doc = "clamp p = k (rho - rho_0) at 0: free-surface and wall particles, short of neighbours, "
             "then feel no tension (with rho_0 > 0 and a stiff k that tension flings them)",
      AT(scene, clamp_pressure)},
+    /* the tension limit (schemes/wcsph_clamp) */
+    {.path = "fluid.pressure_floor", .type = KT_DOUBLE, .def = "0", GE(-1e9), LE(0), .unit = "Pa",
+     .doc = "wcsph, with clamp_negative_pressure: the clamp's floor, p = max(floor, Tait); 0 = "
+            "no tension; below 0 a tension limit",
+     AT(scene, pressure_floor)},
+    {.path = "fluid.clamp_region", .type = KT_ENUM, .def = "all", .names = clamp_region_names,
+     .names_what = "clamp region",
+     .doc = "wcsph, with clamp_negative_pressure: the particles clamped: all; surface = the "
+            "free-surface ones (lambda_min of the renormalisation matrix below 0.55); band = "
+            "those and the fluid particles with one in their support; the others keep Tait's "
+            "tension",
+     AT(scene, clamp_region)},
     {.path = "fluid.viscosity", .type = KT_DOUBLE, .def = "0.1", GE(0), .unit = "Pa s",
      .doc = "dynamic viscosity mu of the viscous force (4.2)", AT(scene, viscosity)},
     {.path = "fluid.mass", .type = KT_DOUBLE, .def = "0", GE(0), .unit = "kg",

@@ -52,6 +52,13 @@ typedef enum scene_shifting {
     SHIFTING_SUN2017,  /* "sun2017": delta+ shifting (Sun et al. 2017), free surface kept */
     SHIFTING_COUNT
 } scene_shifting;
+/* the particles the pressure clamp acts on (fluid.clamp_region, wcsph) */
+typedef enum scene_clamp_region {
+    CLAMP_REGION_ALL,     /* "all": every particle (the clamp as it always was) */
+    CLAMP_REGION_SURFACE, /* "surface": the free-surface particles (lambda_min < 0.55) */
+    CLAMP_REGION_BAND,    /* "band": those and the fluid particles with one in their support */
+    CLAMP_REGION_COUNT
+} scene_clamp_region;
 /* the shift's speed scale (scheme.shifting_speed) */
 typedef enum scene_shift_speed {
     SHIFT_SPEED_GLOBAL = 0, /* "global": the top fluid speed after the step */
@@ -356,6 +363,9 @@ typedef struct scene {
     scene_outlet outlets[SCENE_MAX_ITEMS]; /* boundary.outlets */
 
     int clamp_pressure; /* fluid.clamp_negative_pressure: p = max(0, k (rho - rho_0)) */
+    /* the tension limit (wcsph, with fluid.clamp_negative_pressure; schemes/wcsph_clamp) */
+    double pressure_floor;     /* fluid.pressure_floor, Pa (<= 0): p = max(floor, Tait) */
+    scene_clamp_region clamp_region; /* fluid.clamp_region: which particles the clamp acts on */
 
     /* shapes (scene/shapes.c) */
     int nshapes;

@@ -17,6 +17,7 @@
 #include "physics/pairs.h"
 #include "schemes/eos_energy.h"
 #include "schemes/scheme.h"
+#include "schemes/wcsph_clamp.h"
 #include "schemes/wcsph_pairs.h"
 #include "schemes/wcsph_renorm.h"
 #include "schemes/wcsph_renorm_pairs.h"
@@ -156,6 +157,9 @@ static void wcsph_eos(sph_sim *sim)
     double *p = fields_data(&sim->reg, sim->f.p);
     const double b = tait_b(sim), rho0 = sim->sc.rest_density, gam = sim->sc.eos_gamma;
     const int clamp = sim->sc.clamp_pressure;
+    /* the tension limit: the clamp's floor and region (NULL: every particle) */
+    const double pfloor = sim->sc.pressure_floor;
+    const uint8_t *region = clamp ? wcsph_clamp_region(sim) : NULL;
     /* Dynamic walls never go below rho_0: a wall in tension would hold the fluid that leaves
      * it (the rule of DualSPHysics' dynamic boundaries). Adami walls are set from the fluid
      * later. */
@@ -166,7 +170,7 @@ static void wcsph_eos(sph_sim *sim)
         if (wall && wall[i] && rho[i] < rho0)
             rho[i] = rho0;
         double pi = phys_tait_pressure(b, rho0, gam, rho[i]);
-        p[i] = clamp && pi < 0.0 ? 0.0 : pi;
+        p[i] = clamp && (!region || region[i]) ? phys_pressure_floor(pi, pfloor) : pi;
     }
 }
 
