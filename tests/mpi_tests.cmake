@@ -19,7 +19,8 @@ if(SPH_HAVE_MPI)
                equivalence_shapes_2d equivalence_stl_3d equivalence_periodic equivalence_files equivalence_shifting probes halo migration
                balance restart failure memory parallel_snapshot verify disk_full layout
                equivalence_motion
-               equivalence_bounded_total) # energy bound: integrator.energy_bound total
+               equivalence_bounded_total # energy bound: integrator.energy_bound total
+               equivalence_clamp) # the tension limit: fluid.clamp_region band
     set(extra "")
     if(case MATCHES "^equivalence")
       set(extra ${SPH_NOMPI_DIR}/drivers/sph)

@@ -151,6 +151,14 @@ equivalence_shifting)
     in_dir tvf equivalence tvf_tg "$scenes/taylor_green_2d.yaml" 100 \
         --set scheme.density=summation --set scheme.shifting=none --set scheme.transport_velocity=true
     ;;
+equivalence_clamp)
+    # The tension limit's clamp region (the equation of state's surface pass over the halo,
+    # the band's halo refresh of the surface flags): the dam break clamped in the band.
+    equivalence clamp_band "$scenes/dam_break_2d_wcsph.yaml" 150 --set decomposition.axis=x \
+        --set decomposition.balance_interval=7 --set fluid.spacing=0.00286 \
+        --set fluid.clamp_negative_pressure=true --set fluid.pressure_floor=-50 \
+        --set fluid.clamp_region=band
+    ;;
 equivalence_periodic)
     # Periodic boundaries (and their restart across rank counts): the slab axis periodic (the last rank's halo wraps to the first,
     # two ranks are each other's neighbours on both sides), a periodic axis across the slabs
