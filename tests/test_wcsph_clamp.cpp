@@ -202,6 +202,19 @@ TEST(WcsphClamp, SceneChecks)
     EXPECT_NE(b.start(block_scene(2, "  clamp_negative_pressure: true\n  pressure_floor: -2e9\n")),
               SPH_OK);
     EXPECT_NE(std::string(sph_sim_error(b.sim)).find("fluid.pressure_floor"), std::string::npos);
+    // the graphics scheme has no such clamp; the total energy bound knows only the clamp at 0
+    std::string g = block_scene(2, "  clamp_negative_pressure: true\n  clamp_region: band\n");
+    g.replace(g.find("name: wcsph"), 11, "name: graphics");
+    Sim c;
+    EXPECT_NE(c.start(g), SPH_OK);
+    EXPECT_NE(std::string(sph_sim_error(c.sim)).find("needs scheme.name: wcsph"), std::string::npos)
+        << sph_sim_error(c.sim);
+    std::string e = block_scene(2, "  clamp_negative_pressure: true\n  pressure_floor: -10\n");
+    e.replace(e.find("name: euler"), 11, "name: energy-bounded, energy_bound: total");
+    Sim d;
+    EXPECT_NE(d.start(e), SPH_OK);
+    EXPECT_NE(std::string(sph_sim_error(d.sim)).find("energy_bound: total"), std::string::npos)
+        << sph_sim_error(d.sim);
 }
 
 TEST(WcsphClamp, RestartEqualsUninterruptedAndThreadsAgree)
