@@ -6,47 +6,34 @@
  * Define before including:
  *   LOOP_NAME    the function to create
  *   LOOP_CTX     the pass's context type
- *   LOOP_CLUSTER void LOOP_CLUSTER(const LOOP_CTX *ctx, const nbr_cluster *cl, nbr_buf *b)
- *                (b, the thread's neighbour buffer, has room for the union's candidates)
+ *   LOOP_CLUSTER void LOOP_CLUSTER(const LOOP_CTX *ctx, const nbr_cluster *cl)
  * Creates:
- *   _Static_assert(SIMD_LANES <= NBR_LANES_MAX, "a cluster's lanes fit nbr_cluster");
-
-SIMD_FN static int LOOP_NAME(const cells_grid *g, size_t c_lo, size_t c_hi, size_t n,
- *                                const LOOP_CTX *ctx)
+ *   SIMD_FN static void LOOP_NAME(const cells_grid *g, size_t c_lo, size_t c_hi, size_t n,
+ *                                 const LOOP_CTX *ctx)
  *   over the particles of the cells [c_lo, c_hi) (n: particles in the local array, which
- *   decides whether threads pay off); returns 1 when a thread's buffer could not grow (its
- *   clusters were skipped: the caller reports the pass as failed).
+ *   decides whether threads pay off). It needs no scratch memory, so it cannot fail.
  * A cluster writes only its own particles' outputs: any thread count gives the same bits. */
 
-SIMD_FN static int LOOP_NAME(const cells_grid *g, size_t c_lo, size_t c_hi, size_t n,
-                             const LOOP_CTX *ctx)
+_Static_assert(SIMD_LANES <= NBR_LANES_MAX, "a cluster's lanes fit nbr_cluster");
+
+SIMD_FN static void LOOP_NAME(const cells_grid *g, size_t c_lo, size_t c_hi, size_t n,
+                              const LOOP_CTX *ctx)
 {
     if (c_hi <= c_lo)
-        return 0;
+        return;
     const size_t na = (size_t)g->win_n[g->axis[0]];
     const size_t r_lo = c_lo / na, r_hi = (c_hi - 1) / na + 1;
-    int failed = 0;
-#pragma omp parallel reduction(| : failed) if (n >= SPH_PAR_MIN_PAIRS)
-    {
-        nbr_buf b = NBR_BUF_INIT;
-#pragma omp for schedule(dynamic, 4)
-        for (size_t r = r_lo; r < r_hi; r++) {
-            const size_t cf = r * na > c_lo ? r * na : c_lo;
-            const size_t ce = (r + 1) * na < c_hi ? (r + 1) * na : c_hi;
-            const uint32_t pe = g->start[ce];
-            nbr_cluster cl;
-            for (uint32_t i = g->start[cf]; i < pe; i += SIMD_LANES) {
-                nbr_cluster_ranges(g, i, pe - i < SIMD_LANES ? pe - i : SIMD_LANES, &cl);
-                if (!nbr_buf_fit(&b, nbr_candidates(cl.rb, cl.re, cl.nr))) {
-                    failed = 1;
-                    continue;
-                }
-                LOOP_CLUSTER(ctx, &cl, &b);
-            }
+#pragma omp parallel for schedule(dynamic, 4) if (n >= SPH_PAR_MIN_PAIRS)
+    for (size_t r = r_lo; r < r_hi; r++) {
+        const size_t cf = r * na > c_lo ? r * na : c_lo;
+        const size_t ce = (r + 1) * na < c_hi ? (r + 1) * na : c_hi;
+        const uint32_t pe = g->start[ce];
+        nbr_cluster cl;
+        for (uint32_t i = g->start[cf]; i < pe; i += SIMD_LANES) {
+            nbr_cluster_ranges(g, i, pe - i < SIMD_LANES ? pe - i : SIMD_LANES, &cl);
+            LOOP_CLUSTER(ctx, &cl);
         }
-        nbr_buf_free(&b);
     }
-    return failed;
 }
 
 #undef LOOP_NAME

@@ -30,8 +30,10 @@ void density_summation(sph_sim *sim)
     /* the row clusters with the poly6 kernel from AVX2 on; at the baseline's two lanes the
      * cells are faster (docs/RESULTS.md) */
     if (ctx.kd.kind == KERNEL_POLY6 && simd_level() >= SIMD_AVX2 && !sim->clusters_off) {
-        sim->pass_failed |= dim == 2 ? SIMD_PICK(density_rows_loop_2d)(&sim->grid, lo, hi, r->n, &ctx)
-                                     : SIMD_PICK(density_rows_loop_3d)(&sim->grid, lo, hi, r->n, &ctx);
+        if (dim == 2)
+            SIMD_PICK(density_rows_loop_2d)(&sim->grid, lo, hi, r->n, &ctx);
+        else
+            SIMD_PICK(density_rows_loop_3d)(&sim->grid, lo, hi, r->n, &ctx);
     } else {
         sim->pass_failed |= dim == 2 ? SIMD_PICK(density_loop_2d)(&sim->grid, lo, hi, r->n, &ctx)
                                      : SIMD_PICK(density_loop_3d)(&sim->grid, lo, hi, r->n, &ctx);

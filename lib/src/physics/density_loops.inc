@@ -39,9 +39,8 @@ SIMD_FN static void NB(density_cell)(const density_ctx *ctx, const nbr_cell *cel
  * candidate order, as NB(density_cell) does: the same sums, bit for bit. The mask bit of
  * a neighbour is its position in the lane's own candidate list (j less the start of the
  * lane's range in that row, plus the lane's candidates in the rows before). */
-SIMD_FN static void NB(density_cluster)(const density_ctx *ctx, const nbr_cluster *cl, nbr_buf *b)
+SIMD_FN static void NB(density_cluster)(const density_ctx *ctx, const nbr_cluster *cl)
 {
-    (void)b;
     enum { W = SIMD_LANES, R = CELLS_REACH };
     typedef double vd __attribute__((vector_size(SIMD_LANES * sizeof(double))));
     typedef long long vi __attribute__((vector_size(SIMD_LANES * sizeof(double))));

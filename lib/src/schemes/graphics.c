@@ -142,9 +142,10 @@ static void graphics_forces(sph_sim *sim)
     c.have_mask = sim->mask_valid && md->kd.support2 == s2;
     const size_t lo = sim->dc.cell_lo, hi = sim->dc.cell_hi;
     if (graphics_row_clusters(sim)) {
-        sim->pass_failed |= sim->sc.dim == 2
-                                ? SIMD_PICK(graphics_forces_rows_2d)(&sim->grid, lo, hi, r->n, &c)
-                                : SIMD_PICK(graphics_forces_rows_3d)(&sim->grid, lo, hi, r->n, &c);
+        if (sim->sc.dim == 2)
+            SIMD_PICK(graphics_forces_rows_2d)(&sim->grid, lo, hi, r->n, &c);
+        else
+            SIMD_PICK(graphics_forces_rows_3d)(&sim->grid, lo, hi, r->n, &c);
         return;
     }
     sim->pass_failed |= sim->sc.dim == 2

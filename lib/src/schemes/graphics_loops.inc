@@ -108,9 +108,8 @@ SIMD_FN static void NB(graphics_forces_cell)(const graphics_force_ctx *ctx,
  * NB(graphics_forces_cell)'s fast path in its candidate order: the same bits. XSPH needs
  * the poly6 density kernel here. */
 SIMD_FN static void NB(graphics_forces_cluster)(const graphics_force_ctx *ctx,
-                                                const nbr_cluster *cl, nbr_buf *b)
+                                                const nbr_cluster *cl)
 {
-    (void)b;
     enum { W = SIMD_LANES };
     typedef double vd __attribute__((vector_size(SIMD_LANES * sizeof(double))));
     typedef long long vi __attribute__((vector_size(SIMD_LANES * sizeof(double))));
